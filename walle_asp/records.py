@@ -25,6 +25,8 @@ from .errors import BadInputError, Diagnostic, RecordError
 from .terms import TermError, canonical_term
 
 RULE_ID_PATTERN = r"^r_[a-z0-9_]+$"
+AUX_ID_PATTERN = r"^[a-z_][A-Za-z0-9_']*/\d+$"
+RULE_KIND = Literal["fail", "effect", "may", "aux"]
 
 
 class Record(BaseModel):
@@ -120,10 +122,11 @@ class Provenance(Record):
 class Rule(Record):
     """A rule of a rule file: its id (named in its head), its canonical clause text and gloss."""
 
-    id: str = Field(pattern=RULE_ID_PATTERN)
+    id: str = Field(pattern=f"{RULE_ID_PATTERN}|{AUX_ID_PATTERN}")
     clause: str
-    kind: Literal["fail", "effect", "aux"] = "fail"
+    kind: RULE_KIND = "fail"
     gloss: str = ""
+    notes: tuple[str, ...] = ()
     provenance: Provenance = Provenance()
 
 
@@ -134,6 +137,7 @@ class RuleFileHeader(Record):
     source: tuple[str, ...] = ()
     date: str | None = None
     title: str | None = None
+    notes: tuple[str, ...] = ()
 
 
 class RuleSet(Record):
@@ -156,7 +160,7 @@ class RuleStats(Record):
     fires: int
     support: int
     contradicts: int
-    kind: Literal["fail", "effect", "aux"] = "fail"
+    kind: RULE_KIND = "fail"
     path: str | None = None
 
 

@@ -1,0 +1,75 @@
+"""``walle-asp check RULES.lp [MORE.lp ...] [--transitions T.jsonl ...] [--json]``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+HELP = "gate rule files and check them against transitions (fires, support, contradictions, accuracy)"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("rules", nargs="+", metavar="RULES.lp", help="rule files, loaded together")
+    p.add_argument("--transitions", "-t", nargs="+", default=[], metavar="T.jsonl", help="transition files (JSONL)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--timeout", type=float, default=120.0, help="solver time limit in seconds (default 120)")
+
+
+def _pct(x: float | None) -> str:
+    return "n/a" if x is None else f"{x:.4f}"
+
+
+def _print_text(report, rulesets) -> None:
+    n_rules = sum(1 for rs in rulesets for r in rs.rules if r.kind != "aux")
+    print(f"{len(rulesets)} rule file(s), {n_rules} rule(s): gate passed")
+    if not report.transitions:
+        for rs in rulesets:
+            for r in rs.rules:
+                print(f"  {r.kind:6} {r.id}  {r.gloss}")
+        return
+    width = max((len(r.id) for r in report.rules), default=4)
+    print(f"{'rule':{width}}  kind    fires  support  contradicts")
+    for r in report.rules:
+        print(f"{r.id:{width}}  {r.kind:6} {r.fires:6} {r.support:8} {r.contradicts:12}")
+    print(f"transitions: {report.transitions} ({report.deterministic} deterministic)")
+    print(f"accuracy: {_pct(report.accuracy)}  deterministic: {_pct(report.accuracy_deterministic)}  precision: {_pct(report.precision)}  recall: {_pct(report.recall)}")
+    print(f"confusion (failure positive): tp {report.true_positive}  fp {report.false_positive}  tn {report.true_negative}  fn {report.false_negative}")
+    if report.mispredicted:
+        shown = ", ".join(report.mispredicted[:20]) + (" ..." if len(report.mispredicted) > 20 else "")
+        print(f"mispredicted ({len(report.mispredicted)}): {shown}")
+    for e in report.explanations:
+        print(f"{e.rule} contradicts {e.transition}: fired on {', '.join(e.facts)}")
+    print("ok" if report.ok else "FAILED: some rule contradicts a transition")
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..consistency import check
+    from ..errors import RuleFileError, WalleError
+    from ..records import CheckReport, read_transitions
+    from ..rulefile import load_rule_files
+
+    try:
+        rulesets = load_rule_files(args.rules)
+        transitions = read_transitions(args.transitions) if args.transitions else []
+    except WalleError as exc:
+        if args.json:
+            errors = [d.as_dict() for d in exc.diagnostics] or [{"path": None, "line": None, "column": None, "message": str(exc)}]
+            print(json.dumps(CheckReport(ok=False, errors=tuple(errors)).model_dump(mode="json"), indent=2))
+        for d in exc.diagnostics or ():
+            print(str(d), file=sys.stderr)
+        if not exc.diagnostics:
+            print(f"walle-asp check: {exc}", file=sys.stderr)
+        return exc.exit_code
+    if transitions:
+        report = check(rulesets, transitions, timeout=args.timeout)
+    else:
+        report = CheckReport(ok=True, files=tuple(rs.path for rs in rulesets if rs.path))
+    if args.json:
+        data = report.model_dump(mode="json")
+        if not transitions:
+            data["rules"] = [{"id": r.id, "kind": r.kind, "gloss": r.gloss, "path": rs.path} for rs in rulesets for r in rs.rules if r.kind != "aux"]
+        print(json.dumps(data, indent=2))
+    else:
+        _print_text(report, rulesets)
+    return 0 if report.ok else 1

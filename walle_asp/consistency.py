@@ -1,0 +1,180 @@
+"""Rules against transitions: which rule fires where, and what that says about each rule.
+
+Everything is computed by clingo with ``encodings/base.lp`` and ``encodings/consistency.lp``;
+Python assembles the facts and reads back counts. A transition is predicted to fail iff some
+``fails(R, T)`` holds. *Support*: a failure rule fires on a failed transition; *contradiction*: it
+fires on a successful one. For effect rules, support is an effect observed as predicted and a
+contradiction a successful transition without the predicted effect.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import clingo
+import clingo.ast as A
+
+from .facts import asp_string, items_of, transition_facts
+from .records import CheckReport, Explanation, RuleSet, RuleStats, Transition
+from .resources import encoding
+from .rulefile import program_text, referenced_items
+from .solver import Session, Source, parse_ast
+
+_VOCABULARY_ATOMS = {("holds", 2), ("occurs", 2), ("count", 3)}
+
+
+def _rule_facts(rulesets: Sequence[RuleSet]) -> str:
+    kinds = {"fail": "rule", "effect": "effect_rule", "may": "may_rule"}
+    return "".join(f"{kinds[r.kind]}({r.id}).\n" for rs in rulesets for r in rs.rules if r.kind in kinds)
+
+
+def _items(rulesets: Sequence[RuleSet], transitions: Sequence[Transition]) -> set[str]:
+    named, open_item = referenced_items(rulesets)
+    return named | items_of(transitions) if open_item else named
+
+
+def _needs_after(rulesets: Sequence[RuleSet]) -> bool:
+    return any(r.kind in ("effect", "may") for rs in rulesets for r in rs.rules)
+
+
+def _session(rulesets: Sequence[RuleSet], transitions: Sequence[Transition], *extra: Source) -> Session:
+    session = Session()
+    session.add(Source.from_file(encoding("base.lp")))
+    for s in extra:
+        session.add(s)
+    session.add(Source("<rules>", program_text(rulesets)))
+    session.add(Source("<rule ids>", _rule_facts(rulesets)))
+    facts = transition_facts(transitions, outcome=True, after=_needs_after(rulesets), items=_items(rulesets, transitions))
+    session.add(Source("<transitions>", facts))
+    return session
+
+
+@dataclass(frozen=True)
+class FireTable:
+    """For each failure rule, the transitions it fires on; and the transitions predicted to fail."""
+
+    fires: dict[str, frozenset[str]]
+    predicted_fail: frozenset[str]
+
+
+def fire_table(rulesets: RuleSet | Sequence[RuleSet], transitions: Sequence[Transition], *, timeout: float = 120.0) -> FireTable:
+    rulesets = [rulesets] if isinstance(rulesets, RuleSet) else list(rulesets)
+    session = _session(rulesets, transitions, Source("<show>", "#show fails/2.\n"))
+    session.ground()
+    model = session.solve(timeout=timeout).model
+    fires: dict[str, set[str]] = {r.id: set() for rs in rulesets for r in rs.rules if r.kind == "fail"}
+    for sym in model:
+        fires.setdefault(sym.arguments[0].name, set()).add(sym.arguments[1].string)
+    predicted = frozenset(t for s in fires.values() for t in s)
+    return FireTable({k: frozenset(v) for k, v in fires.items()}, predicted)
+
+
+def _ratio(a: int, b: int) -> float | None:
+    return a / b if b else None
+
+
+def check(rulesets: Sequence[RuleSet], transitions: Sequence[Transition], *, timeout: float = 120.0, explain: bool = True) -> CheckReport:
+    """Count fires, support and contradictions per rule, and score failure prediction."""
+    session = _session(rulesets, transitions, Source.from_file(encoding("consistency.lp")))
+    session.ground()
+    model = session.solve(timeout=timeout).model
+    stats: dict[str, tuple[int, int, int]] = {}
+    mispredicted: list[str] = []
+    examples: dict[str, str] = {}
+    tp = fp = tn = fn = 0
+    for sym in model:
+        if sym.name == "stat":
+            stats[sym.arguments[0].name] = tuple(a.number for a in sym.arguments[1:])
+        elif sym.name == "mispredicted":
+            mispredicted.append(sym.arguments[0].string)
+        elif sym.name == "confusion":
+            tp, fp, tn, fn = (a.number for a in sym.arguments)
+        elif sym.name == "example":
+            examples[sym.arguments[0].name] = sym.arguments[1].string
+    rule_stats = []
+    for rs in rulesets:
+        for r in rs.rules:
+            if r.kind == "aux":
+                continue
+            f, s, c = stats.get(r.id, (0, 0, 0))
+            rule_stats.append(RuleStats(id=r.id, kind=r.kind, fires=f, support=s, contradicts=c, path=rs.path))
+    mispredicted.sort()
+    wrong = set(mispredicted)
+    deterministic = [t for t in transitions if not t.stochastic]
+    det_right = sum(1 for t in deterministic if t.id not in wrong)
+    explanations = explain_examples(rulesets, transitions, examples) if explain and examples else ()
+    n = len(transitions)
+    return CheckReport(
+        ok=not any(r.contradicts for r in rule_stats),
+        rules=tuple(rule_stats),
+        transitions=n,
+        deterministic=len(deterministic),
+        accuracy=_ratio(tp + tn, n),
+        accuracy_deterministic=_ratio(det_right, len(deterministic)),
+        precision=_ratio(tp, tp + fp),
+        recall=_ratio(tp, tp + fn),
+        true_positive=tp,
+        false_positive=fp,
+        true_negative=tn,
+        false_negative=fn,
+        mispredicted=tuple(mispredicted),
+        explanations=tuple(explanations),
+        files=tuple(rs.path for rs in rulesets if rs.path),
+    )
+
+
+def _why_rules(rulesets: Sequence[RuleSet]) -> str:
+    """Each failure or effect rule again, deriving ``why(R, T, Atom)`` for each positive vocabulary atom
+    of its body and ``why_not(R, T, "literal")`` for its negative literals."""
+    out: list[str] = []
+    for rs in rulesets:
+        for rule in rs.rules:
+            out.append(rule.clause)
+            if rule.kind not in ("fail", "effect"):
+                continue
+
+            def visit(stm: A.AST, rule=rule) -> None:
+                if stm.ast_type != A.ASTType.Rule:
+                    return
+                t_var = str(stm.head.atom.symbol.arguments[1])
+                body = ", ".join(str(b) for b in stm.body) if not any(b.ast_type == A.ASTType.ConditionalLiteral for b in stm.body) else "; ".join(str(b) for b in stm.body)
+                for lit in stm.body:
+                    if lit.ast_type != A.ASTType.Literal or lit.atom.ast_type != A.ASTType.SymbolicAtom:
+                        continue
+                    sym = lit.atom.symbol
+                    if sym.ast_type != A.ASTType.Function or (sym.name, len(sym.arguments)) not in _VOCABULARY_ATOMS:
+                        continue
+                    if lit.sign == A.Sign.NoSign:
+                        out.append(f"why({rule.id},{t_var},{sym}) :- {body}.")
+                    else:
+                        out.append(f"why_not({rule.id},{t_var},{asp_string(str(lit))}) :- {body}.")
+
+            parse_ast(Source(rule.id, rule.clause), visit)
+    return "\n".join(out) + "\n#show why/3.\n#show why_not/3.\n"
+
+
+def _fact_text(atom: clingo.Symbol) -> str:
+    if atom.name == "holds":
+        return str(atom.arguments[1])
+    if atom.name == "occurs":
+        return f"action {atom.arguments[1]}"
+    return f"count({atom.arguments[1]},{atom.arguments[2]})"
+
+
+def explain_examples(rulesets: Sequence[RuleSet], transitions: Sequence[Transition], examples: dict[str, str]) -> list[Explanation]:
+    """For each rule, the facts of transition ``examples[rule]`` that made it fire."""
+    wanted = {t.id: t for t in transitions if t.id in set(examples.values())}
+    session = Session()
+    session.add(Source.from_file(encoding("base.lp")))
+    session.add(Source("<why>", _why_rules(rulesets)))
+    facts = transition_facts(wanted.values(), outcome=False, items=_items(rulesets, list(wanted.values())))
+    session.add(Source("<transitions>", facts))
+    session.ground()
+    model = session.solve(timeout=60).model
+    found: dict[tuple[str, str], set[str]] = {}
+    for sym in model:
+        key = (sym.arguments[0].name, sym.arguments[1].string)
+        text = _fact_text(sym.arguments[2]) if sym.name == "why" else sym.arguments[2].string
+        found.setdefault(key, set()).add(text)
+    return [Explanation(rule=r, transition=t, facts=tuple(sorted(found.get((r, t), ())))) for r, t in sorted(examples.items())]
