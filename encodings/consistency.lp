@@ -1,35 +1,40 @@
-% consistency.lp: which rule fires on which transition, and what that says about the rule.
+% consistency.lp: which rule fires on which situation, and what that says about each rule.
 %
-% Reads:   base.lp's helpers; outcome(T,ok|fail); rule(R) (every failure rule id, so that rules
-%          that never fire are counted too); effect_rule(R), may_rule(R);
-%          fails(R,T), effect(R,T,E), may(R,T,E) from rule files.
-% Defines: predicted(T,P); support(R,T) (a failure rule fires on a failed transition);
-%          contradicts(R,T) (it fires on a successful one); mispredicted(T);
-%          for effect rules: effect_support(R,T,E) (the effect was observed),
-%          effect_contradicts(R,T,E) (T succeeded and the effect was not observed).
-% Shows:   per-rule counts stat(R, Fires, Support, Contradicts), mispredicted(T),
-%          confusion(TP,FP,TN,FN), example(R,T) (the first contradicted transition of R).
+% Reads:   base.lp's helpers; per situation either outcome(T,ok|fail) (one transition) or
+%          n(C,ok|fail,W) (a class of W transitions no rule can tell apart, see
+%          walle_asp/situations.py); rule(R), effect_rule(R), may_rule(R): the rule ids, so that
+%          rules that never fire are counted too; fails(R,T), effect(R,T,E), may(R,T,E) from rule files.
+% Defines: weight(T,O,W); predicted(T,ok|fail); support(R,T) (a failure rule fires on a failed
+%          transition); contradicts(R,T) (it fires on a successful one); for effect rules
+%          effect_support(R,T,E) (the effect was observed) and effect_contradicts(R,T,E) (T
+%          succeeded without it).
+% Shows:   stat(R,Fires,Support,Contradicts) per rule, predicted_fail(T), confusion(TP,FP,TN,FN)
+%          (failure is the positive class), example(R,T) (a situation R contradicts).
 %
 % Run: python -m clingo encodings/base.lp encodings/consistency.lp RULES.lp FACTS.lp
 
 #defined outcome/2.
+#defined n/3.
 #defined rule/1.
 #defined effect_rule/1.
 #defined may_rule/1.
 #defined effect/3.
 #defined may/3.
 
+weight(T, O, W) :- n(T, O, W).
+weight(T, O, 1) :- outcome(T, O).
+
 predicted(T, fail) :- failed(T).
 predicted(T, ok) :- situation(T), not failed(T).
-mispredicted(T) :- predicted(T, P), outcome(T, O), P != O.
+predicted_fail(T) :- failed(T).
 
-support(R, T) :- fails(R, T), outcome(T, fail).
-contradicts(R, T) :- fails(R, T), outcome(T, ok).
+support(R, T) :- fails(R, T), weight(T, fail, _).
+contradicts(R, T) :- fails(R, T), weight(T, ok, _).
 
 stat(R, F, S, C) :- rule(R),
-    F = #count { T : fails(R, T) },
-    S = #count { T : support(R, T) },
-    C = #count { T : contradicts(R, T) }.
+    F = #sum { W, T, O : fails(R, T), weight(T, O, W) },
+    S = #sum { W, T : fails(R, T), weight(T, fail, W) },
+    C = #sum { W, T : fails(R, T), weight(T, ok, W) }.
 
 observed_effect(T, gained(I, N)) :- gained(T, I, N).
 observed_effect(T, lost(I, N)) :- lost(T, I, N).
@@ -37,25 +42,25 @@ observed_effect(T, becomes(F)) :- becomes(T, F).
 observed_effect(T, stops(F)) :- stops(T, F).
 
 effect_support(R, T, E) :- effect(R, T, E), observed_effect(T, E).
-effect_contradicts(R, T, E) :- effect(R, T, E), outcome(T, ok), not observed_effect(T, E).
+effect_contradicts(R, T, E) :- effect(R, T, E), weight(T, ok, _), not observed_effect(T, E).
 stat(R, F, S, C) :- effect_rule(R),
-    F = #count { T, E : effect(R, T, E) },
-    S = #count { T, E : effect_support(R, T, E) },
-    C = #count { T, E : effect_contradicts(R, T, E) }.
+    F = #sum { W, T, E : effect(R, T, E), weight(T, ok, W) },
+    S = #sum { W, T, E : effect_support(R, T, E), weight(T, ok, W) },
+    C = #sum { W, T, E : effect_contradicts(R, T, E), weight(T, ok, W) }.
 stat(R, F, S, 0) :- may_rule(R),
-    F = #count { T, E : may(R, T, E) },
-    S = #count { T, E : may(R, T, E), observed_effect(T, E) }.
+    F = #sum { W, T, E : may(R, T, E), weight(T, ok, W) },
+    S = #sum { W, T, E : may(R, T, E), observed_effect(T, E), weight(T, ok, W) }.
 
 confusion(TP, FP, TN, FN) :-
-    TP = #count { T : predicted(T, fail), outcome(T, fail) },
-    FP = #count { T : predicted(T, fail), outcome(T, ok) },
-    TN = #count { T : predicted(T, ok), outcome(T, ok) },
-    FN = #count { T : predicted(T, ok), outcome(T, fail) }.
+    TP = #sum { W, T : predicted(T, fail), weight(T, fail, W) },
+    FP = #sum { W, T : predicted(T, fail), weight(T, ok, W) },
+    TN = #sum { W, T : predicted(T, ok), weight(T, ok, W) },
+    FN = #sum { W, T : predicted(T, ok), weight(T, fail, W) }.
 
 example(R, T) :- rule(R), contradicts(R, _), T = #min { U : contradicts(R, U) }.
 example(R, T) :- effect_rule(R), effect_contradicts(R, _, _), T = #min { U : effect_contradicts(R, U, _) }.
 
 #show stat/4.
-#show mispredicted/1.
+#show predicted_fail/1.
 #show confusion/4.
 #show example/2.

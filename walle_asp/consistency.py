@@ -16,6 +16,7 @@ import clingo
 import clingo.ast as A
 
 from .facts import asp_string, items_of, transition_facts
+from .situations import Situations, group
 from .records import CheckReport, Explanation, RuleSet, RuleStats, Transition
 from .resources import encoding
 from .rulefile import program_text, referenced_items
@@ -38,16 +39,18 @@ def _needs_after(rulesets: Sequence[RuleSet]) -> bool:
     return any(r.kind in ("effect", "may") for rs in rulesets for r in rs.rules)
 
 
-def _session(rulesets: Sequence[RuleSet], transitions: Sequence[Transition], *extra: Source) -> Session:
+def _session(rulesets: Sequence[RuleSet], transitions: Sequence[Transition], *extra: Source) -> tuple[Session, Situations]:
+    """A grounded-to-be program over the situation classes of ``transitions``."""
+    situations = group(rulesets, transitions)
     session = Session()
     session.add(Source.from_file(encoding("base.lp")))
     for s in extra:
         session.add(s)
     session.add(Source("<rules>", program_text(rulesets)))
-    session.add(Source("<rule ids>", _rule_facts(rulesets)))
-    facts = transition_facts(transitions, outcome=True, after=_needs_after(rulesets), items=_items(rulesets, transitions))
-    session.add(Source("<transitions>", facts))
-    return session
+    items = "".join(f"item({i}).\n" for i in sorted(_items(rulesets, transitions)))
+    session.add(Source("<rule ids>", _rule_facts(rulesets) + items))
+    session.add(Source("<transitions>", situations.facts()))
+    return session, situations
 
 
 @dataclass(frozen=True)
@@ -60,12 +63,12 @@ class FireTable:
 
 def fire_table(rulesets: RuleSet | Sequence[RuleSet], transitions: Sequence[Transition], *, timeout: float = 120.0) -> FireTable:
     rulesets = [rulesets] if isinstance(rulesets, RuleSet) else list(rulesets)
-    session = _session(rulesets, transitions, Source("<show>", "#show fails/2.\n"))
+    session, situations = _session(rulesets, transitions, Source("<show>", "#show fails/2.\n"))
     session.ground()
     model = session.solve(timeout=timeout).model
     fires: dict[str, set[str]] = {r.id: set() for rs in rulesets for r in rs.rules if r.kind == "fail"}
     for sym in model:
-        fires.setdefault(sym.arguments[0].name, set()).add(sym.arguments[1].string)
+        fires.setdefault(sym.arguments[0].name, set()).update(situations.classes[sym.arguments[1].number].members)
     predicted = frozenset(t for s in fires.values() for t in s)
     return FireTable({k: frozenset(v) for k, v in fires.items()}, predicted)
 
@@ -76,22 +79,27 @@ def _ratio(a: int, b: int) -> float | None:
 
 def check(rulesets: Sequence[RuleSet], transitions: Sequence[Transition], *, timeout: float = 120.0, explain: bool = True) -> CheckReport:
     """Count fires, support and contradictions per rule, and score failure prediction."""
-    session = _session(rulesets, transitions, Source.from_file(encoding("consistency.lp")))
+    session, situations = _session(rulesets, transitions, Source.from_file(encoding("consistency.lp")))
     session.ground()
     model = session.solve(timeout=timeout).model
     stats: dict[str, tuple[int, int, int]] = {}
-    mispredicted: list[str] = []
+    predicted_fail: set[int] = set()
     examples: dict[str, str] = {}
     tp = fp = tn = fn = 0
     for sym in model:
         if sym.name == "stat":
             stats[sym.arguments[0].name] = tuple(a.number for a in sym.arguments[1:])
-        elif sym.name == "mispredicted":
-            mispredicted.append(sym.arguments[0].string)
+        elif sym.name == "predicted_fail":
+            predicted_fail.add(sym.arguments[0].number)
         elif sym.name == "confusion":
             tp, fp, tn, fn = (a.number for a in sym.arguments)
         elif sym.name == "example":
-            examples[sym.arguments[0].name] = sym.arguments[1].string
+            examples[sym.arguments[0].name] = min(situations.classes[sym.arguments[1].number].members_ok)
+    mispredicted = [
+        tid
+        for c in situations.classes
+        for tid in (c.members_ok if c.id in predicted_fail else c.members_fail)
+    ]
     rule_stats = []
     for rs in rulesets:
         for r in rs.rules:
