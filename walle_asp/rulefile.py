@@ -322,7 +322,7 @@ def _raise(files: Sequence[ParsedFile]) -> None:
     text = "; ".join(str(d) for d in problems)
     if any(f.syntax for f in files):
         raise RuleSyntaxError(text, problems)
-    if all("is not allowed in a rule file" in d.message and ("'#" in d.message or "'@" in d.message) for d in problems):
+    if all("not allowed in a rule file" in d.message and d.message.startswith(("'#", "'@")) for d in problems):
         raise ForbiddenConstructError(text, problems)
     if all(d.message.startswith("atom used but defined nowhere") for d in problems):
         raise UndefinedAtomError(text, problems)
@@ -343,7 +343,7 @@ def _read_header(lines: list[str], first_statement: int) -> tuple[RuleFileHeader
     while i < len(lines) and lines[i].lstrip().startswith("%") and i + 1 < first_statement:
         block.append(lines[i].strip())
         i += 1
-    if not block or i >= len(lines) or lines[i].strip() != "":
+    if not block or (i < len(lines) and lines[i].strip() != ""):
         return RuleFileHeader(), 0
     values: dict = {}
     notes: list[str] = []
@@ -385,10 +385,11 @@ def _build_ruleset(parsed: ParsedFile) -> RuleSet:
         entry["clauses"].append(c.text)
         for line in comments:
             match = _GLOSS.match(line)
-            if match and match["id"] == c.rule_id and entry["gloss"] is None:
-                entry["gloss"] = match["gloss"].strip()
-                entry["stats"] = _parse_stats(match["stats"])
-            else:
+            if match and match["id"] == c.rule_id:
+                if entry["gloss"] is None:
+                    entry["gloss"] = match["gloss"].strip()
+                    entry["stats"] = _parse_stats(match["stats"])
+            elif line not in entry["notes"]:
                 entry["notes"].append(line)
     rules = []
     for rule_id, entry in grouped.items():

@@ -13,6 +13,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("rules", nargs="+", metavar="RULES.lp", help="rule files, loaded together")
     p.add_argument("--transitions", "-t", nargs="+", default=[], metavar="T.jsonl", help="transition files (JSONL)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--all", action="store_true", help="list every rule, also those that never fire")
     p.add_argument("--timeout", type=float, default=120.0, help="solver time limit in seconds (default 120)")
 
 
@@ -20,7 +21,7 @@ def _pct(x: float | None) -> str:
     return "n/a" if x is None else f"{x:.4f}"
 
 
-def _print_text(report, rulesets) -> None:
+def _print_text(report, rulesets, verbose: bool = False) -> None:
     n_rules = sum(1 for rs in rulesets for r in rs.rules if r.kind != "aux")
     print(f"{len(rulesets)} rule file(s), {n_rules} rule(s): gate passed")
     if not report.transitions:
@@ -30,8 +31,14 @@ def _print_text(report, rulesets) -> None:
         return
     width = max((len(r.id) for r in report.rules), default=4)
     print(f"{'rule':{width}}  kind    fires  support  contradicts")
+    silent = 0
     for r in report.rules:
+        if r.fires == 0 and not verbose:
+            silent += 1
+            continue
         print(f"{r.id:{width}}  {r.kind:6} {r.fires:6} {r.support:8} {r.contradicts:12}")
+    if silent:
+        print(f"({silent} rule(s) fire on no transition; --all lists them)")
     print(f"transitions: {report.transitions} ({report.deterministic} deterministic)")
     print(f"accuracy: {_pct(report.accuracy)}  deterministic: {_pct(report.accuracy_deterministic)}  precision: {_pct(report.precision)}  recall: {_pct(report.recall)}")
     print(f"confusion (failure positive): tp {report.true_positive}  fp {report.false_positive}  tn {report.true_negative}  fn {report.false_negative}")
@@ -71,5 +78,5 @@ def run(args: argparse.Namespace) -> int:
             data["rules"] = [{"id": r.id, "kind": r.kind, "gloss": r.gloss, "path": rs.path} for rs in rulesets for r in rs.rules if r.kind != "aux"]
         print(json.dumps(data, indent=2))
     else:
-        _print_text(report, rulesets)
+        _print_text(report, rulesets, args.all)
     return 0 if report.ok else 1
