@@ -1,0 +1,608 @@
+"""Optimal budgeted rule selection with clingo, and greedy as its baseline and its floor.
+
+The problem: from candidate failure rules, each known by the transitions it fires on, choose at
+most ``budget`` rules whose precision (failed transitions it fires on / transitions it fires on)
+is at least ``min_precision``, so that the chosen rules fire on as many mispredicted transitions
+as possible; among those, the fewest rules, then the fewest body literals.
+
+Before solving, candidates that cannot change the optimum are removed, each with its reason:
+
+- ``imprecise``: precision below the threshold (a per-rule hard constraint, so a filter);
+- ``useless``: fires on no mispredicted transition (it could only add a rule);
+- ``duplicate``: the same fire set as a kept rule with fewer body literals (ties: smaller id);
+- ``dominated``: rule B *dominates* A when B covers every mispredicted transition A covers and
+  has no more body literals; among rules covering the same transitions with the same size,
+  the most precise, then the smallest id, is kept. Swapping A for B in any answer keeps it
+  feasible (precision was filtered first, so B meets it) and never worsens a priority, so an
+  optimum survives. Precision is not a criterion of the objective, so it only breaks ties here;
+  requiring it would keep more candidates without changing the optimum.
+
+The mispredicted transitions are then grouped by the set of kept rules that fire on them; a
+group is one atom weighted by its size, which keeps grounding small. The encoding is
+``encodings/select.lp``, solved with ``--opt-strategy=usc``, seeded with the greedy answer (a
+domain heuristic towards it, and its coverage as a floor), with a time limit. The answer is never
+worse than greedy: if the solver finds nothing better in time, the greedy answer is returned,
+with the best upper bound known.
+"""
+
+from __future__ import annotations
+
+import logging
+import re
+import time
+from collections import defaultdict
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+import clingo
+
+from .errors import BadInputError, SolverError
+from .greedy import greedy_cover
+from .resources import encoding
+from .solver import Session, Source
+
+log = logging.getLogger(__name__)
+
+ENCODING = "select.lp"
+SOLVER_ARGS = ("--opt-strategy=usc", "--heuristic=Domain")
+PRECISION_DENOMINATOR = 1000  # min_precision is read to the nearest 1/1000: the encoding's tau/tau_scale
+
+_CONSTANT = re.compile(r"^_*[a-z][A-Za-z0-9_']*$")
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """A candidate failure rule: its id, the transitions it fires on, its number of body literals."""
+
+    id: str
+    fires: frozenset[str]
+    size: int
+
+
+@dataclass(frozen=True)
+class SelectionProblem:
+    """Candidates and the observed outcomes; ``mispredicted`` are the failures to explain."""
+
+    candidates: tuple[Candidate, ...]
+    failed: frozenset[str]
+    succeeded: frozenset[str]
+    mispredicted: frozenset[str]
+
+    def __post_init__(self) -> None:
+        _validate(self)
+
+    def precision(self, candidate: Candidate) -> Fraction | None:
+        """Failed transitions it fires on over all it fires on; None if it fires on none."""
+        if not candidate.fires:
+            return None
+        return Fraction(len(candidate.fires & self.failed), len(candidate.fires))
+
+
+@dataclass(frozen=True)
+class Removal:
+    """A candidate left out before solving: why, and the kept rule that stands in for it."""
+
+    id: str
+    reason: str
+    by: str | None = None
+
+
+@dataclass(frozen=True)
+class SelectionResult:
+    selected: tuple[str, ...]
+    covered: int
+    mispredicted: int
+    optimal: bool
+    bound: int
+    seconds: float
+    greedy_selected: tuple[str, ...]
+    greedy_covered: int
+    removed: tuple[Removal, ...] = ()
+    coverable: int = 0
+    kept: int = 0
+    groups: int = 0
+    parts: int = 1
+    method: str = "clingo"
+    solve_seconds: float = 0.0
+    ground_seconds: float = 0.0
+
+    def as_json(self) -> dict:
+        return {
+            "selected": list(self.selected),
+            "covered": self.covered,
+            "mispredicted": self.mispredicted,
+            "optimal": self.optimal,
+            "bound": self.bound,
+            "seconds": round(self.seconds, 4),
+            "greedy_selected": list(self.greedy_selected),
+            "greedy_covered": self.greedy_covered,
+            "coverable": self.coverable,
+            "candidates_kept": self.kept,
+            "groups": self.groups,
+            "parts": self.parts,
+            "method": self.method,
+            "removed": [{"id": r.id, "reason": r.reason, "by": r.by} for r in self.removed],
+        }
+
+
+# ---------------------------------------------------------------- input checks
+
+
+def _validate(problem: SelectionProblem) -> None:
+    where = "selection problem"
+    both = problem.failed & problem.succeeded
+    if both:
+        raise BadInputError(f"{where}: transition {min(both)!r} is both failed and succeeded")
+    stray = problem.mispredicted - problem.failed
+    if stray:
+        raise BadInputError(f"{where}: mispredicted transition {min(stray)!r} is not a failed transition (only failures can be explained by a failure rule)")
+    known = problem.failed | problem.succeeded
+    seen: set[str] = set()
+    for candidate in problem.candidates:
+        if not isinstance(candidate, Candidate):
+            raise BadInputError(f"{where}: expected Candidate objects, got {type(candidate).__name__}")
+        if candidate.id in seen:
+            raise BadInputError(f"{where}: candidate id {candidate.id!r} appears more than once")
+        seen.add(candidate.id)
+        if not isinstance(candidate.size, int) or candidate.size < 0:
+            raise BadInputError(f"{where}: candidate {candidate.id!r}: size must be a whole number >= 0 (body literals), got {candidate.size!r}")
+        if not candidate.fires <= known:
+            unknown = min(candidate.fires - known)
+            raise BadInputError(f"{where}: candidate {candidate.id!r} fires on {unknown!r}, which is neither a failed nor a succeeded transition")
+
+
+def _check_budget(budget: int | None) -> None:
+    if budget is not None and (isinstance(budget, bool) or not isinstance(budget, int) or budget < 0):
+        raise BadInputError(f"budget: expected a whole number >= 0 or None (no limit), got {budget!r}")
+
+
+def precision_threshold(min_precision: float) -> Fraction:
+    """``min_precision`` as the fraction the encoding uses (denominator at most 1000)."""
+    if isinstance(min_precision, bool) or not isinstance(min_precision, (int, float, Fraction)) or not 0 <= min_precision <= 1:
+        raise BadInputError(f"min_precision: expected a number from 0 to 1, got {min_precision!r}")
+    return Fraction(str(min_precision)).limit_denominator(PRECISION_DENOMINATOR)
+
+
+# ---------------------------------------------------------------- reduction and grouping
+
+
+@dataclass
+class Reduced:
+    """The problem after removal and grouping, and the greedy baseline's input."""
+
+    kept: list[Candidate]
+    kept_groups: dict[str, list[int]]  # kept rule -> the coarse groups it covers
+    group_weights: list[int]
+    removed: list[Removal]
+    stands_for: dict[str, str]  # removed duplicate / dominated rule -> the kept rule replacing it
+    feasible: list[Candidate]  # every precise, useful candidate (greedy's input)
+    feasible_groups: list[frozenset[int]]  # fine groups each feasible candidate covers
+    fine_weights: list[int]
+    precision: dict[str, Fraction] = field(default_factory=dict)
+    failed_hits: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def coverable(self) -> int:
+        return sum(self.group_weights)
+
+
+def reduce_problem(problem: SelectionProblem, threshold: Fraction) -> Reduced:
+    """Filter, deduplicate, remove dominated candidates and group the mispredicted transitions."""
+    removed: list[Removal] = []
+    precision: dict[str, Fraction] = {}
+    failed_hits: dict[str, int] = {}
+    feasible: list[Candidate] = []
+    for candidate in sorted(problem.candidates, key=lambda c: c.id):
+        value = problem.precision(candidate)
+        if value is not None and value < threshold:
+            removed.append(Removal(candidate.id, "imprecise"))
+        elif value is None or not candidate.fires & problem.mispredicted:
+            removed.append(Removal(candidate.id, "useless"))
+        else:
+            precision[candidate.id] = value
+            failed_hits[candidate.id] = len(candidate.fires & problem.failed)
+            feasible.append(candidate)
+
+    by_fires: dict[frozenset[str], Candidate] = {}
+    stands_for: dict[str, str] = {}
+    for candidate in sorted(feasible, key=lambda c: (c.size, c.id)):
+        first = by_fires.setdefault(candidate.fires, candidate)
+        if first is not candidate:
+            removed.append(Removal(candidate.id, "duplicate", first.id))
+            stands_for[candidate.id] = first.id
+    distinct = sorted(by_fires.values(), key=lambda c: c.id)
+
+    signatures, fine_weights, fine_of = _group(distinct, problem.mispredicted)
+    masks = {c.id: _mask(fine_of[c.id]) for c in distinct}
+    order = sorted(distinct, key=lambda c: (-len(fine_of[c.id]), c.size, -precision[c.id], c.id))
+    kept: list[Candidate] = []
+    kept_with_group: dict[int, list[Candidate]] = defaultdict(list)
+    for candidate in order:
+        mask = masks[candidate.id]
+        rarest = min(fine_of[candidate.id], key=lambda g: len(kept_with_group[g]))
+        beater = next((b for b in kept_with_group[rarest] if masks[b.id] & mask == mask and b.size <= candidate.size), None)
+        if beater is not None:
+            removed.append(Removal(candidate.id, "dominated", beater.id))
+            stands_for[candidate.id] = beater.id
+            continue
+        kept.append(candidate)
+        for g in fine_of[candidate.id]:
+            kept_with_group[g].append(candidate)
+    for name, target in stands_for.items():
+        while target in stands_for:
+            target = stands_for[target]
+        stands_for[name] = target
+
+    kept.sort(key=lambda c: c.id)
+    kept_index = {c.id: i for i, c in enumerate(kept)}
+    distinct_ids = [c.id for c in distinct]
+    coarse: dict[tuple[int, ...], int] = {}
+    group_weights: list[int] = []
+    kept_groups: dict[str, list[int]] = {c.id: [] for c in kept}
+    for signature, weight in zip(signatures, fine_weights):
+        key = tuple(sorted(kept_index[distinct_ids[i]] for i in signature if distinct_ids[i] in kept_index))
+        g = coarse.get(key)
+        if g is None:
+            g = coarse[key] = len(group_weights)
+            group_weights.append(0)
+            for i in key:
+                kept_groups[kept[i].id].append(g)
+        group_weights[g] += weight
+
+    duplicate_of = {r.id: r.by for r in removed if r.reason == "duplicate"}
+    feasible_groups = [frozenset(fine_of[duplicate_of.get(c.id, c.id)]) for c in feasible]
+    removed.sort(key=lambda r: r.id)
+    log.info(
+        "selection: %d candidates, %d feasible, %d kept; %d mispredicted in %d groups (%d before removal)",
+        len(problem.candidates), len(feasible), len(kept), len(problem.mispredicted), len(group_weights), len(fine_weights),
+    )
+    return Reduced(kept, kept_groups, group_weights, removed, stands_for, feasible, feasible_groups, fine_weights, precision, failed_hits)
+
+
+def _group(candidates: Sequence[Candidate], mispredicted: frozenset[str]) -> tuple[list[tuple[int, ...]], list[int], dict[str, list[int]]]:
+    """Group the mispredicted transitions by the candidates that fire on them."""
+    firing: dict[str, list[int]] = defaultdict(list)
+    for i, candidate in enumerate(candidates):
+        for transition in candidate.fires & mispredicted:
+            firing[transition].append(i)
+    index: dict[tuple[int, ...], int] = {}
+    signatures: list[tuple[int, ...]] = []
+    weights: list[int] = []
+    groups_of: dict[str, list[int]] = {c.id: [] for c in candidates}
+    for transition in sorted(firing):
+        signature = tuple(firing[transition])
+        g = index.get(signature)
+        if g is None:
+            g = index[signature] = len(signatures)
+            signatures.append(signature)
+            weights.append(0)
+            for i in signature:
+                groups_of[candidates[i].id].append(g)
+        weights[g] += 1
+    return signatures, weights, groups_of
+
+
+def _mask(groups: Sequence[int]) -> int:
+    mask = 0
+    for g in groups:
+        mask |= 1 << g
+    return mask
+
+
+# ---------------------------------------------------------------- greedy
+
+
+def _greedy_ids(reduced: Reduced, budget: int | None) -> tuple[list[str], int]:
+    feasible = reduced.feasible
+    taken = greedy_cover(reduced.feasible_groups, reduced.fine_weights, [c.size for c in feasible], [c.id for c in feasible], budget)
+    covered = set().union(*(reduced.feasible_groups[i] for i in taken)) if taken else set()
+    return sorted(feasible[i].id for i in taken), sum(reduced.fine_weights[g] for g in covered)
+
+
+def greedy(problem: SelectionProblem, budget: int | None, min_precision: float = 1.0) -> SelectionResult:
+    """WALL-E's greedy selection (maximum marginal coverage) on the precise candidates."""
+    start = time.perf_counter()
+    _check_budget(budget)
+    reduced = reduce_problem(problem, precision_threshold(min_precision))
+    ids, covered = _greedy_ids(reduced, budget)
+    return SelectionResult(
+        selected=tuple(ids),
+        covered=covered,
+        mispredicted=len(problem.mispredicted),
+        optimal=False,
+        bound=_coverage_bound(reduced, budget),
+        seconds=time.perf_counter() - start,
+        greedy_selected=tuple(ids),
+        greedy_covered=covered,
+        removed=tuple(reduced.removed),
+        coverable=reduced.coverable,
+        kept=len(reduced.kept),
+        groups=len(reduced.group_weights),
+        method="greedy",
+    )
+
+
+# ---------------------------------------------------------------- exact
+
+
+@dataclass(frozen=True)
+class _Answer:
+    ids: tuple[str, ...]
+    covered: int
+    literals: int
+    proven: bool
+
+    @property
+    def key(self) -> tuple[int, int, int]:
+        """The objective, best largest: coverage, then fewer rules, then fewer body literals."""
+        return (self.covered, -len(self.ids), -self.literals)
+
+
+_NOTHING = _Answer((), 0, 0, True)
+
+
+def _term(rule_id: str) -> str:
+    return str(clingo.Function(rule_id) if _CONSTANT.match(rule_id) else clingo.String(rule_id))
+
+
+def selection_facts(reduced: Reduced, rules: Sequence[Candidate] | None = None, seed: Sequence[str] = ()) -> str:
+    """The facts ``encodings/select.lp`` reads, for ``rules`` (default: every kept rule), sorted."""
+    rules = reduced.kept if rules is None else rules
+    lines = []
+    groups: set[int] = set()
+    for candidate in rules:
+        term = _term(candidate.id)
+        failed = reduced.failed_hits[candidate.id]
+        line = [f"candidate({term},{candidate.size}).", f"fires_on({term},{failed},{len(candidate.fires) - failed})."]
+        line += [f"covers({term},{g})." for g in reduced.kept_groups[candidate.id]]
+        lines.append(" ".join(line))
+        groups.update(reduced.kept_groups[candidate.id])
+    lines += [f"group({g},{reduced.group_weights[g]})." for g in sorted(groups)]
+    lines += [f"seed({_term(rule_id)})." for rule_id in sorted(seed)]
+    return "\n".join(lines) + "\n"
+
+
+def _answer(reduced: Reduced, ids: Sequence[str], proven: bool) -> _Answer:
+    sizes = {c.id: c.size for c in reduced.kept}
+    return _Answer(tuple(sorted(ids)), _covered(reduced, ids), sum(sizes[i] for i in ids), proven)
+
+
+def _covered(reduced: Reduced, ids: Sequence[str]) -> int:
+    groups = set().union(*(reduced.kept_groups[i] for i in ids)) if ids else set()
+    return sum(reduced.group_weights[g] for g in groups)
+
+
+def _weight(reduced: Reduced, rules: Sequence[Candidate]) -> int:
+    return _covered(reduced, [c.id for c in rules])
+
+
+class _Search:
+    """One grounded clingo session of ``select.lp`` on some kept rules.
+
+    With ``limits`` > 0 the budget is an external atom ``limit(K)`` (K in 1..limits), switched on
+    for one K before each solve, so that one grounding answers every budget of a part.
+    """
+
+    def __init__(self, reduced: Reduced, rules: Sequence[Candidate], threshold: Fraction, args: Sequence[str], *, budget: int | None = None, seed: Sequence[str] = (), floor: int = 0, limits: int = 0):
+        self.reduced = reduced
+        self.limits = limits
+        self.weight = _weight(reduced, rules)
+        self.names = {_term(c.id): c.id for c in rules}
+        self.session = Session(
+            [
+                *args,
+                "-c", f"budget={-1 if budget is None else budget}",
+                "-c", f"tau={threshold.numerator}",
+                "-c", f"tau_scale={threshold.denominator}",
+                "-c", f"at_least={floor}",
+            ]
+        )
+        self.session.add(Source.from_file(encoding(ENCODING)))
+        self.session.add(Source("<selection facts>", selection_facts(reduced, rules, seed)))
+        if limits:
+            self.session.add(Source("<budget limits>", f"#external limit(1..{limits})."))
+        self.session.ground()
+        self.ground_seconds = self.session.ground_seconds
+        self.solve_seconds = 0.0
+
+    def solve(self, timeout: float, limit: int | None = None) -> tuple[_Answer | None, int]:
+        """The best answer found within ``timeout`` (None if none) and an upper bound on its coverage."""
+        for k in range(1, self.limits + 1):
+            self.session.control.assign_external(clingo.Function("limit", [clingo.Number(k)]), k == limit)
+        outcome = self.session.solve(timeout=max(timeout, 1e-3), partial_ok=True)
+        self.solve_seconds += outcome.seconds
+        if outcome.satisfiable is False:
+            raise SolverError("selection: select.lp found no answer, not even the empty or greedy one; its facts or parameters are inconsistent")
+        if not outcome.models:
+            return None, self._solver_bound()
+        ids = [self.names[str(atom.arguments[0])] for atom in outcome.models[-1] if atom.name == "selected"]
+        # Optimisation stops on its own only once the optimum is proven (an empty objective included).
+        proven = bool(outcome.satisfiable) and not outcome.timed_out
+        answer = _answer(self.reduced, ids, proven)
+        return answer, answer.covered if proven else self._solver_bound()
+
+    def _solver_bound(self) -> int:
+        """Coverage the solver has not ruled out: the weight minus its lower bound on the uncovered."""
+        try:
+            lower = self.session.control.statistics["summary"]["lower"]
+        except (KeyError, RuntimeError):
+            return self.weight
+        return self.weight - int(lower[0]) if lower else self.weight
+
+
+def components(reduced: Reduced) -> list[list[Candidate]]:
+    """The kept rules split into parts that share no group (so no transition), each sorted by id."""
+    parent = {c.id: c.id for c in reduced.kept}
+
+    def root(name: str) -> str:
+        while parent[name] != name:
+            parent[name] = parent[parent[name]]
+            name = parent[name]
+        return name
+
+    first_of_group: dict[int, str] = {}
+    for candidate in reduced.kept:
+        for g in reduced.kept_groups[candidate.id]:
+            other = first_of_group.setdefault(g, candidate.id)
+            parent[root(candidate.id)] = root(other)
+    parts: dict[str, list[Candidate]] = defaultdict(list)
+    for candidate in reduced.kept:
+        parts[root(candidate.id)].append(candidate)
+    return sorted(parts.values(), key=lambda part: (len(part), part[0].id))
+
+
+def _best_split(values: Sequence[Sequence[tuple[int, ...]]], budget: int) -> tuple[list[int], tuple[int, ...]]:
+    """How many rules each part gets: maximise the summed objective with at most ``budget`` in all.
+
+    ``values[p][k]`` is part ``p``'s best objective with at most ``k`` rules (k from 0).
+    """
+    width = len(values[0][0]) if values else 1
+    zero = (0,) * width
+    best = [zero] * (budget + 1)
+    choices: list[list[int]] = []
+    for table in values:
+        merged, chosen = [], []
+        for b in range(budget + 1):
+            top, top_k = None, 0
+            for k in range(min(b, len(table) - 1) + 1):
+                total = tuple(x + y for x, y in zip(best[b - k], table[k]))
+                if top is None or total > top:
+                    top, top_k = total, k
+            merged.append(top)
+            chosen.append(top_k)
+        best = merged
+        choices.append(chosen)
+    split, b = [0] * len(values), budget
+    for p in range(len(values) - 1, -1, -1):
+        split[p] = choices[p][b]
+        b -= split[p]
+    return split, best[budget]
+
+
+@dataclass
+class _Outcome:
+    answer: _Answer | None
+    bound: int
+    ground_seconds: float = 0.0
+    solve_seconds: float = 0.0
+    parts: int = 1
+
+
+def _solve_whole(reduced: Reduced, threshold: Fraction, budget: int | None, seed: Sequence[str], floor: int, deadline: float, args: Sequence[str]) -> _Outcome:
+    search = _Search(reduced, reduced.kept, threshold, args, budget=budget, seed=seed, floor=floor)
+    answer, bound = search.solve(deadline - time.perf_counter())
+    return _Outcome(answer, bound, search.ground_seconds, search.solve_seconds)
+
+
+def _solve_by_parts(reduced: Reduced, parts: list[list[Candidate]], threshold: Fraction, budget: int, seed: Sequence[str], deadline: float, args: Sequence[str]) -> _Outcome:
+    """Each part's best answer for every budget up to ``budget`` (clingo), then the best split."""
+    lowers: list[list[_Answer]] = []
+    uppers: list[list[int]] = []
+    outcome = _Outcome(None, 0, parts=len(parts))
+    for part in parts:
+        ids = {c.id for c in part}
+        weight = _weight(reduced, part)
+        lower, upper = [_NOTHING], [0]
+        search: _Search | None = None
+        for k in range(1, min(budget, len(part)) + 1):
+            previous = lower[-1]
+            remaining = deadline - time.perf_counter()
+            if previous.proven and previous.covered == weight:
+                lower.append(previous)
+                upper.append(weight)
+                continue
+            if remaining <= 0:
+                lower.append(_Answer(previous.ids, previous.covered, previous.literals, False))
+                upper.append(weight)
+                continue
+            if search is None:
+                search = _Search(reduced, part, threshold, args, seed=[i for i in seed if i in ids], limits=min(budget, len(part)))
+                outcome.ground_seconds += search.ground_seconds
+            found, bound = search.solve(remaining, limit=k)
+            if found is not None and found.proven:
+                lower.append(found)
+            else:
+                better = found if found is not None and found.key > previous.key else previous
+                lower.append(_Answer(better.ids, better.covered, better.literals, False))
+            upper.append(bound)
+        if search is not None:
+            outcome.solve_seconds += search.solve_seconds
+        lowers.append(lower)
+        uppers.append(upper)
+    split, _ = _best_split([[a.key for a in lower] for lower in lowers], budget)
+    chosen = [lowers[p][k] for p, k in enumerate(split)]
+    ids = [i for answer in chosen for i in answer.ids]
+    outcome.answer = _answer(reduced, ids, all(a.proven for lower in lowers for a in lower))
+    outcome.bound = _best_split([[(u,) for u in upper] for upper in uppers], budget)[1][0]
+    return outcome
+
+
+def _coverage_bound(reduced: Reduced, budget: int | None) -> int:
+    """An upper bound on coverage: every coverable transition, or the ``budget`` largest rules."""
+    if budget is None or budget >= len(reduced.kept):
+        return reduced.coverable
+    sizes = sorted((sum(reduced.group_weights[g] for g in reduced.kept_groups[c.id]) for c in reduced.kept), reverse=True)
+    return min(reduced.coverable, sum(sizes[:budget]))
+
+
+def select(
+    problem: SelectionProblem,
+    budget: int | None,
+    min_precision: float = 1.0,
+    timeout: float = 10.0,
+    solver_args: Sequence[str] = SOLVER_ARGS,
+    decompose: bool = True,
+) -> SelectionResult:
+    """The optimal selection, or (after ``timeout`` seconds of search) the best found and a bound.
+
+    ``budget`` None means no limit on the number of rules. Never covers less than :func:`greedy`.
+    With a budget that binds and rules that split into parts sharing no transition, each part
+    is solved for every budget and the parts' answers are combined by dynamic programming
+    (exact: the objective adds up over parts); otherwise the whole problem is one solve.
+    """
+    start = time.perf_counter()
+    _check_budget(budget)
+    if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not timeout > 0:
+        raise BadInputError(f"timeout: expected a number of seconds > 0, got {timeout!r}")
+    threshold = precision_threshold(min_precision)
+    reduced = reduce_problem(problem, threshold)
+    greedy_ids, greedy_covered = _greedy_ids(reduced, budget)
+    seed = sorted({reduced.stands_for.get(i, i) for i in greedy_ids})
+    deadline = time.perf_counter() + timeout
+
+    binding = budget is not None and budget < len(reduced.kept)
+    parts = components(reduced) if binding and decompose else []
+    if len(parts) > 1:
+        outcome = _solve_by_parts(reduced, parts, threshold, budget, seed, deadline, solver_args)
+    else:
+        outcome = _solve_whole(reduced, threshold, budget if binding else None, seed, greedy_covered, deadline, solver_args)
+
+    answer, method = outcome.answer, "clingo"
+    if answer is None or answer.covered < greedy_covered:
+        answer, method = _answer(reduced, seed, False), "greedy"
+    optimal = answer.proven and method == "clingo"
+    bound = answer.covered if optimal else min(_coverage_bound(reduced, budget), max(outcome.bound, answer.covered))
+    seconds = time.perf_counter() - start
+    log.info(
+        "selection: %d rules cover %d of %d (greedy %d); %s in %.3f s",
+        len(answer.ids), answer.covered, len(problem.mispredicted), greedy_covered, "optimal" if optimal else f"bound {bound}", seconds,
+    )
+    return SelectionResult(
+        selected=answer.ids,
+        covered=answer.covered,
+        mispredicted=len(problem.mispredicted),
+        optimal=optimal,
+        bound=bound,
+        seconds=seconds,
+        greedy_selected=tuple(greedy_ids),
+        greedy_covered=greedy_covered,
+        removed=tuple(reduced.removed),
+        coverable=reduced.coverable,
+        kept=len(reduced.kept),
+        groups=len(reduced.group_weights),
+        parts=outcome.parts,
+        method=method,
+        solve_seconds=outcome.solve_seconds,
+        ground_seconds=outcome.ground_seconds,
+    )
