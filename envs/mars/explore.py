@@ -1,0 +1,317 @@
+"""An informative exploration policy: transitions for learning a world's rules.
+
+Each episode interleaves three kinds of choice, all drawn from a seeded generator:
+
+* **goals**: a place, make or collect achievement, pursued through the world's tech tree
+  (which material yields a missing item, which station must be near), so that actions are also
+  seen to *succeed*; progress toward a goal is itself recorded (collect, go_to, place, make);
+* **probes**: a random action of a random kind (make, place, collect, drink, go_to, attack, eat,
+  sleep) in whatever state the player is in, favouring the action terms seen least, so that
+  actions are seen to *fail* where they should;
+* **survival**: drink, eat or sleep when a vital runs low, with sources the world says help.
+
+The policy is the recorder, not a learner: it reads the world's rules to steer (what gives an
+item, which materials kill or hurt when walked on, which it then avoids); the records hold only
+facts, actions and outcomes. Its go_to beliefs start as common sense and learn from its moves
+(a material entered is walkable, one that refuses a move is not). ``steps`` bounds the primitive
+steps of each episode; steps spent wandering to uncover the map are not recorded. The same
+arguments give the same transitions: every draw comes from the seed, never from the clock.
+"""
+
+from __future__ import annotations
+
+import logging
+import random
+from collections import Counter
+
+from walle_asp.records import Transition
+
+from .env import MarsEnv
+from .scene import Beliefs, Scene
+from .skills import CREATURES, Skills
+from .world import MATERIALS, World, load_world
+
+log = logging.getLogger(__name__)
+
+WANDER_STEPS = 6
+RESERVE = 4
+"""Steps kept back at the end of an episode, so that no skill is cut short by the budget."""
+
+
+def episode_seed(seed: int, episode: int) -> int:
+    """The reset seed of ``episode`` in a run seeded ``seed``."""
+    return (seed * 1_000_003 + episode * 7_919 + 17) % (2 ** 31 - 1)
+
+
+def explore(world: World | str, *, episodes: int = 3, steps: int = 400, seed: int = 0, render: bool = False) -> list[Transition]:
+    """Run the policy and return every recorded transition, in order."""
+    world = world if isinstance(world, World) else load_world(world)
+    return Explorer(world, seed=seed, steps=steps, render=render).run(episodes)
+
+
+class Explorer:
+    def __init__(self, world: World, *, seed: int, steps: int, render: bool = False):
+        self.world = world
+        self.seed = seed
+        self.steps = steps
+        self.env = MarsEnv(world, render=render)
+        avoid = {m for m, e in world.walkable_effect.items() if e.dieable or e.walk_health < 0}
+        avoid &= set(world.walkable)
+        self.beliefs = Beliefs(walkable={"grass", "sand", "path"}, avoid=avoid)
+        self.scene = Scene(self.env.engine.area, beliefs=self.beliefs, learn_materials=True)
+        self.skills = Skills(self.env, self.scene, run_seed=seed)
+        self.seen: Counter = Counter()
+        self.transitions: list[Transition] = []
+
+    def run(self, episodes: int) -> list[Transition]:
+        for episode in range(episodes):
+            self._episode(episode)
+        return self.transitions
+
+    # ------------------------------------------------------------------ one episode
+
+    def _episode(self, episode: int) -> None:
+        self.rng = random.Random(episode_seed(self.seed, episode))
+        self.skills.begin_episode(episode_seed(self.seed, episode), episode)
+        self.used = 0
+        self.goal: tuple | None = None
+        self.goal_age = 0
+        while not self.env.done and self.left() > RESERVE:
+            action = self._choose()
+            if action is None or not self._affordable(action):
+                self._wander()
+                continue
+            result = self.skills.run(action, max_steps=self.left() - 1)
+            self.used += result.steps
+            t = result.transition
+            self.transitions.append(t)
+            self.seen[(t.action, t.success)] += 1
+            if result.steps == 0 and not t.success:
+                self._wander()
+
+    def left(self) -> int:
+        return self.steps - self.used
+
+    def _wander(self) -> None:
+        """A few unrecorded moves in one random direction, never into a material to avoid."""
+        order = ["left", "right", "up", "down"]
+        self.rng.shuffle(order)
+        for direction in order:
+            if self._safe_move(direction):
+                break
+        else:
+            return
+        for _ in range(WANDER_STEPS):
+            if self.env.done or self.left() <= RESERVE or not self._safe_move(direction):
+                break
+            self.skills.primitive(f"move_{direction}")
+            self.used += 1
+
+    def _safe_move(self, direction: str) -> bool:
+        from .engine import DIRECTIONS
+
+        dx, dy = DIRECTIONS[direction]
+        x, y = self.scene.pos[0] + dx, self.scene.pos[1] + dy
+        material, _ = self.env.engine.world[(x, y)]
+        return material is not None and material not in self.beliefs.avoid
+
+    def _affordable(self, action: str) -> bool:
+        target = _target_of(action)
+        if target is None:
+            return self.left() > RESERVE + 1 if action != "sleep" else self.left() > RESERVE + 20
+        if action.startswith("go_to(") or action.split("(")[0] in ("collect", "drink", "eat", "attack"):
+            length = self.skills.plan_length(_nav_target(action, self.scene))
+            if length is None:
+                return self.left() > RESERVE + 1
+            extra = 14 if action.split("(")[0] in ("attack", "eat") and target in CREATURES else 3
+            return 3 * length + extra < self.left() - RESERVE
+        return self.left() > RESERVE + 1
+
+    # ------------------------------------------------------------------ choosing
+
+    def _choose(self) -> str | None:
+        urgent = self._survival()
+        if urgent is not None:
+            return urgent
+        if self.rng.random() < 0.55:
+            action = self._pursue()
+            if action is not None:
+                return action
+        return self._probe()
+
+    def _survival(self) -> str | None:
+        inv = self.env.player.inventory
+        reachable = self.scene.reachable()
+        for kind in self._threats_close():
+            if kind in reachable:
+                return f"attack({kind})"
+        if inv["drink"] <= 4:
+            for material in self._drink_sources():
+                if material in reachable:
+                    return f"drink({material})" if material in self.world.drink else f"collect({material})"
+        if inv["food"] <= 4:
+            for target in self._food_sources():
+                aim = "ripe_plant" if target == "plant" else target
+                if aim in reachable:
+                    return f"eat({target})"
+        if inv["energy"] <= 3 and not (set(self.scene.visible.values()) & {"zombie", "skeleton"}):
+            return "sleep"
+        return None
+
+    def _threats_close(self) -> list[str]:
+        """Creatures within 3 cells whose melee hurts (the world's ``npc_objects`` say so)."""
+        px, py = self.scene.pos
+        out = set()
+        for (x, y), kind in self.scene.visible.items():
+            spec = self.world.npc_objects.get(kind)
+            if spec is not None and kind in CREATURES and spec.attackable and spec.closable_health_damage_func < 0:
+                if abs(x - px) + abs(y - py) <= 3:
+                    out.add(kind)
+        return sorted(out)
+
+    def _drink_sources(self) -> list[str]:
+        out = []
+        for material, rule in self.world.collect.items():
+            effect = self.world.drink.get(material)
+            gain = rule.fixed.get("drink", 0) + (effect.inc_drink_func if effect else 0)
+            harm = effect.inc_damage_func if effect else 0
+            if gain > 0 and harm >= 0 and not rule.require:
+                out.append(material)
+        return sorted(out)
+
+    def _food_sources(self) -> list[str]:
+        out = []
+        for kind, spec in self.world.npc_objects.items():
+            if spec.eatable and spec.inc_food_func > 0 and spec.eat_health_damage_func >= 0:
+                out.append(kind)
+        return sorted(out)
+
+    def _probe(self) -> str:
+        reachable = sorted(self.scene.reachable())
+        known = sorted(self.scene.known)
+        seen_kinds = sorted(set(self.scene.visible.values()))
+        options: list[tuple[str, float]] = []
+        for tool in self.world.make:
+            options.append((f"make({tool})", 0.5))
+        for thing in self.world.place:
+            options.append((f"place({thing})", 0.6))
+        for material in MATERIALS:
+            weight = 0.9 if material in reachable else (0.15 if material in known else 0.05)
+            kind = "drink" if material in self.world.drink else "collect"
+            options.append((f"{kind}({material})", weight))
+        for target in MATERIALS + tuple(CREATURES) + ("plant", "ripe_plant", "arrow"):
+            options.append((f"go_to({target})", 0.12 if target in reachable else 0.04))
+        for kind in seen_kinds:
+            if kind in CREATURES and kind in reachable:
+                options.append((f"attack({kind})", 0.5))
+                options.append((f"eat({kind})", 0.4))
+            elif kind in ("plant", "ripe_plant", "arrow") and kind in reachable:
+                options.append((f"attack({kind})", 0.15))
+        if "plant" in known or "ripe_plant" in known:
+            options.append(("eat(plant)", 0.4))
+        options.append(("sleep", 0.25))
+        weights = [w / (1 + self.seen[(a, True)] + self.seen[(a, False)]) ** 0.5 for a, w in options]
+        return self.rng.choices([a for a, _ in options], weights=weights)[0]
+
+    # ------------------------------------------------------------------ goals through the tech tree
+
+    def _pursue(self) -> str | None:
+        if self.goal is None or self.goal_age > 25:
+            self.goal = self._new_goal()
+            self.goal_age = 0
+        if self.goal is None:
+            return None
+        self.goal_age += 1
+        action = self._next(self.goal, depth=0, visiting=frozenset())
+        if action is None:
+            self.goal = None
+        return action
+
+    def _new_goal(self) -> tuple | None:
+        goals = [("make", t) for t in self.world.make] + [("place", p) for p in self.world.place]
+        goals += [("item", i, 1) for i in sorted({i for r in self.world.collect.values() for i in r.receive if i != "drink"})]
+        weights = []
+        for goal in goals:
+            done = self.seen[(f"{goal[0]}({goal[1]})", True)] if goal[0] != "item" else 0
+            weights.append(1.0 / (1 + done))
+        return self.rng.choices(goals, weights=weights)[0] if goals else None
+
+    def _have(self, item: str) -> int:
+        return self.env.player.inventory.get(item, 0)
+
+    def _next(self, goal: tuple, depth: int, visiting: frozenset) -> str | None:
+        if depth > 6 or goal in visiting:
+            return None
+        visiting = visiting | {goal}
+        kind = goal[0]
+        if kind == "item":
+            return self._next_item(goal[1], goal[2], depth, visiting)
+        if kind == "make":
+            return self._next_make(goal[1], depth, visiting)
+        return self._next_place(goal[1], depth, visiting)
+
+    def _next_item(self, item: str, amount: int, depth: int, visiting: frozenset) -> str | None:
+        if self._have(item) >= amount:
+            return None
+        reachable = self.scene.reachable()
+        providers = [m for m, r in self.world.collect.items() if item in r.receive]
+        providers.sort(key=lambda m: (m not in reachable, isinstance(self.world.collect[m].receive[item], int) is False, m))
+        for material in providers:
+            rule = self.world.collect[material]
+            missing = [(i, n) for i, n in rule.require.items() if self._have(i) < n]
+            if missing:
+                sub = self._next(("item", missing[0][0], missing[0][1]), depth + 1, visiting)
+                if sub is not None:
+                    return sub
+                continue
+            if material in reachable:
+                return f"drink({material})" if material in self.world.drink else f"collect({material})"
+        for tool, rule in self.world.make.items():
+            if tool == item:
+                return self._next_make(tool, depth + 1, visiting)
+        return None
+
+    def _next_make(self, tool: str, depth: int, visiting: frozenset) -> str | None:
+        rule = self.world.make[tool]
+        for item, amount in rule.uses.items():
+            if self._have(item) < amount:
+                return self._next(("item", item, amount), depth + 1, visiting)
+        near = set(self.env.engine.world.nearby(self.env.player.pos, 1)[0])
+        missing = [s for s in rule.nearby if s not in near]
+        if not missing:
+            return f"make({tool})"
+        station = missing[0]
+        others = [s for s in rule.nearby if s != station and s in near]
+        if station in self.scene.reachable() and not others:
+            return f"go_to({station})"
+        if station in self.world.place:
+            return self._next_place(station, depth + 1, visiting)
+        return None
+
+    def _next_place(self, thing: str, depth: int, visiting: frozenset) -> str | None:
+        rule = self.world.place[thing]
+        for item, amount in rule.uses.items():
+            if self._have(item) < amount:
+                return self._next(("item", item, amount), depth + 1, visiting)
+        from .state import facing_of
+
+        if facing_of(self.env) in rule.where:
+            return f"place({thing})"
+        reachable = self.scene.reachable()
+        for material in rule.where:
+            if material in reachable:
+                return f"go_to({material})"
+        return None
+
+
+def _target_of(action: str) -> str | None:
+    if "(" not in action:
+        return None
+    return action[action.index("(") + 1: -1]
+
+
+def _nav_target(action: str, scene: Scene) -> str:
+    target = _target_of(action)
+    if action == "eat(plant)":
+        return "ripe_plant" if "ripe_plant" in scene.reachable() else "plant"
+    return target

@@ -1,0 +1,300 @@
+"""The map memory of one episode, the scene graph facts drawn from it, and path planning.
+
+:class:`Scene` remembers every cell the player has seen (crafter's 9x7 local view): its material
+and the creature last seen on it. It knows ``known(X)`` (X seen somewhere this episode) and
+``reachable(X)``: some sequence of moves over cells *believed* walkable ends with the player
+facing a cell that holds X. Beliefs are the caller's (:class:`Beliefs`; common sense by default:
+grass, sand and path are walkable, lava is to be avoided). Per cell, the scene also keeps what
+moves taught it: a cell a move was blocked by is marked blocked, a cell the player entered is
+marked walked, and both marks are dropped when the cell's material changes.
+
+Facing matters: a move turns the player, and enters the cell in front if it can. So a cell that
+is believed walkable can only be faced by walking toward it; one that is not can be faced by a
+blocked move. Planning is a breadth-first search over cells (numpy flood fill), exact for that
+model of moves; :meth:`Scene.reachable` and :meth:`Scene.plan` use the same model, so go_to
+fails at once exactly when ``reachable(X)`` does not hold.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .engine import DIRECTIONS
+from .world import MATERIALS
+
+VIEW_HALF = (4, 3)
+"""The local view is 9 cells wide and 7 tall (crafter's 9x9 minus two inventory rows)."""
+
+MOVE_ORDER = ("left", "right", "up", "down")
+CREATURE_KINDS = ("cow", "zombie", "skeleton", "arrow", "plant", "ripe_plant")
+_MAT_INDEX = {m: i + 1 for i, m in enumerate(MATERIALS)}
+
+
+@dataclass
+class Beliefs:
+    """What the planner believes about materials: which can be walked on, which must be avoided."""
+
+    walkable: set[str] = field(default_factory=lambda: {"grass", "sand", "path"})
+    avoid: set[str] = field(default_factory=lambda: {"lava"})
+
+    def copy(self) -> "Beliefs":
+        return Beliefs(set(self.walkable), set(self.avoid))
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Moves (direction names) that end facing ``cell``, which held ``target`` when planned."""
+
+    target: str
+    moves: tuple[str, ...]
+    cell: tuple[int, int]
+
+
+class Scene:
+    """Map memory for one episode of one env. Call :meth:`observe` after every step."""
+
+    def __init__(self, area=(64, 64), beliefs: Beliefs | None = None, learn_materials: bool = False):
+        self.area = tuple(area)
+        self.beliefs = beliefs or Beliefs()
+        self.learn_materials = learn_materials
+        self.reset()
+
+    def reset(self) -> None:
+        self.seen = np.zeros(self.area, bool)
+        self.material = np.zeros(self.area, np.uint8)
+        self.blocked = np.zeros(self.area, bool)
+        self.walked = np.zeros(self.area, bool)
+        self.objects: dict[tuple[int, int], str] = {}
+        self.visible: dict[tuple[int, int], str] = {}
+        self.known: set[str] = set()
+        self.pos = (0, 0)
+        self.facing = (0, 1)
+        self._mat_ids: dict[str, int] | None = None
+        self._names: dict[int, str] = {}
+
+    # ------------------------------------------------------------------ memory
+
+    def observe(self, env) -> None:
+        """Remember what the player sees now (materials and creatures in its 9x7 view)."""
+        world = env.engine.world
+        player = env.player
+        if self._mat_ids is None:
+            self._mat_ids = dict(world._mat_ids)
+            self._names = {i: m for m, i in self._mat_ids.items() if m is not None}
+        px, py = int(player.pos[0]), int(player.pos[1])
+        self.pos = (px, py)
+        self.facing = (int(player.facing[0]), int(player.facing[1]))
+        x0, x1 = max(px - VIEW_HALF[0], 0), min(px + VIEW_HALF[0] + 1, self.area[0])
+        y0, y1 = max(py - VIEW_HALF[1], 0), min(py + VIEW_HALF[1] + 1, self.area[1])
+        now = world._mat_map[x0:x1, y0:y1]
+        before = self.material[x0:x1, y0:y1]
+        changed = self.seen[x0:x1, y0:y1] & (before != now)
+        if changed.any():
+            self.blocked[x0:x1, y0:y1][changed] = False
+            self.walked[x0:x1, y0:y1][changed] = False
+        self.material[x0:x1, y0:y1] = now
+        self.seen[x0:x1, y0:y1] = True
+        for ident in np.unique(now):
+            self.known.add(self._names[int(ident)])
+        for cell in [c for c in self.objects if x0 <= c[0] < x1 and y0 <= c[1] < y1]:
+            del self.objects[cell]
+        self.visible = {}
+        for obj in world.objects:
+            if obj is player:
+                continue
+            x, y = int(obj.pos[0]), int(obj.pos[1])
+            if x0 <= x < x1 and y0 <= y < y1:
+                kind = obj.semantic_kind
+                self.objects[(x, y)] = kind
+                self.visible[(x, y)] = kind
+                self.known.add(kind)
+
+    def note_move(self, direction: str, start: tuple[int, int], moved: bool, material: str | None, occupied: bool) -> None:
+        """Learn from a move toward ``start + direction``: mark the cell walked or blocked."""
+        dx, dy = DIRECTIONS[direction]
+        cell = (start[0] + dx, start[1] + dy)
+        if not (0 <= cell[0] < self.area[0] and 0 <= cell[1] < self.area[1]):
+            return
+        if moved:
+            self.walked[cell] = True
+            self.blocked[cell] = False
+            if self.learn_materials and material is not None and material not in self.beliefs.avoid:
+                self.beliefs.walkable.add(material)
+        elif not occupied:
+            self.blocked[cell] = True
+            self.walked[cell] = False
+            if self.learn_materials and material is not None:
+                self.beliefs.walkable.discard(material)
+
+    # ------------------------------------------------------------------ what a cell holds
+
+    def content(self) -> np.ndarray:
+        """Per cell: the name index of what facing it shows (creature if one is remembered there)."""
+        out = np.where(self.seen, self.material.astype(np.int16), -1)
+        for (x, y), kind in self.objects.items():
+            out[x, y] = 100 + CREATURE_KINDS.index(kind)
+        return out
+
+    def _code_of(self, target: str) -> int | None:
+        if target in CREATURE_KINDS:
+            return 100 + CREATURE_KINDS.index(target)
+        if self._mat_ids is None:
+            return _MAT_INDEX.get(target)
+        return self._mat_ids.get(target)
+
+    def _ids(self, names) -> list[int]:
+        if self._mat_ids is None:
+            return [_MAT_INDEX[n] for n in names if n in _MAT_INDEX]
+        return [self._mat_ids[n] for n in names if n in self._mat_ids]
+
+    def enterable(self) -> np.ndarray:
+        """Cells a move is believed to enter: seen, believed walkable (or walked), free, not avoided."""
+        walk = np.isin(self.material, self._ids(self.beliefs.walkable))
+        avoid = np.isin(self.material, self._ids(self.beliefs.avoid))
+        ok = self.seen & ((walk & ~self.blocked) | self.walked) & ~avoid
+        for (x, y) in self.visible:
+            ok[x, y] = False
+        return ok
+
+    def turnable(self) -> np.ndarray:
+        """Cells a move toward is believed to be refused: seen and not enterable, not avoided."""
+        avoid = np.isin(self.material, self._ids(self.beliefs.avoid))
+        occupied = np.zeros(self.area, bool)
+        for (x, y) in self.visible:
+            occupied[x, y] = True
+        return self.seen & (~self.enterable()) & (~avoid | occupied)
+
+    # ------------------------------------------------------------------ search
+
+    def distances(self) -> np.ndarray:
+        """Moves from the player's cell to each cell over enterable cells (-1: not reachable)."""
+        enter = self.enterable()
+        dist = np.full(self.area, -1, np.int32)
+        frontier = np.zeros(self.area, bool)
+        frontier[self.pos] = True
+        dist[self.pos] = 0
+        step = 0
+        while frontier.any():
+            step += 1
+            grown = np.zeros(self.area, bool)
+            grown[1:, :] |= frontier[:-1, :]
+            grown[:-1, :] |= frontier[1:, :]
+            grown[:, 1:] |= frontier[:, :-1]
+            grown[:, :-1] |= frontier[:, 1:]
+            frontier = grown & enter & (dist < 0)
+            dist[frontier] = step
+        return dist
+
+    def _faced_costs(self, dist: np.ndarray) -> dict[str, np.ndarray]:
+        """For each direction d: the cost of standing on each cell facing d (-1: impossible)."""
+        enter = self.enterable()
+        turn = self.turnable()
+        costs = {}
+        for name in MOVE_ORDER:
+            dx, dy = DIRECTIONS[name]
+            cost = np.full(self.area, -1, np.int32)
+            ahead = _shift(turn, -dx, -dy)  # the cell c + d refuses the move
+            by_turn = (dist >= 0) & ahead
+            cost[by_turn] = dist[by_turn] + 1
+            behind = _shift(dist, dx, dy, fill=-1)  # distance of c - d
+            by_walk = (behind >= 0) & enter
+            walk_cost = behind + 1
+            better = by_walk & ((cost < 0) | (walk_cost < cost))
+            cost[better] = walk_cost[better]
+            if (dx, dy) == self.facing:
+                cost[self.pos] = 0
+            costs[name] = cost
+        return costs
+
+    def reachable(self) -> set[str]:
+        """Every X that some believed sequence of moves ends facing."""
+        content = self.content()
+        costs = self._faced_costs(self.distances())
+        found: set[str] = set()
+        for name, cost in costs.items():
+            dx, dy = DIRECTIONS[name]
+            faced = _shift(content, -dx, -dy, fill=-1)
+            for code in np.unique(faced[cost >= 0]):
+                label = self._label(int(code))
+                if label is not None:
+                    found.add(label)
+        return found
+
+    def _label(self, code: int) -> str | None:
+        if code < 0:
+            return None
+        if code >= 100:
+            return CREATURE_KINDS[code - 100]
+        return self._names.get(code) if self._names else MATERIALS[code - 1]
+
+    def plan(self, target: str) -> Plan | None:
+        """The cheapest believed moves that end facing a cell holding ``target`` (None if none)."""
+        code = self._code_of(target)
+        if code is None:
+            return None
+        content = self.content()
+        dist = self.distances()
+        costs = self._faced_costs(dist)
+        best = None
+        for name in MOVE_ORDER:
+            dx, dy = DIRECTIONS[name]
+            faced = _shift(content, -dx, -dy, fill=-1) == code
+            cost = costs[name]
+            options = faced & (cost >= 0)
+            if not options.any():
+                continue
+            xs, ys = np.nonzero(options)
+            values = cost[xs, ys]
+            i = int(np.argmin(values))
+            candidate = (int(values[i]), MOVE_ORDER.index(name), int(xs[i]), int(ys[i]))
+            if best is None or candidate < best:
+                best = candidate
+        if best is None:
+            return None
+        total, order, x, y = best
+        name = MOVE_ORDER[order]
+        dx, dy = DIRECTIONS[name]
+        goal = (x + dx, y + dy)
+        if total == 0:
+            return Plan(target, (), goal)
+        via_turn = dist[x, y] >= 0 and dist[x, y] + 1 == total and self._in(goal) and self.turnable()[goal]
+        stand = (x, y) if via_turn else (x - dx, y - dy)
+        return Plan(target, self._path_to(dist, stand) + (name,), goal)
+
+    def _in(self, cell) -> bool:
+        return 0 <= cell[0] < self.area[0] and 0 <= cell[1] < self.area[1]
+
+    def _path_to(self, dist: np.ndarray, cell: tuple[int, int]) -> tuple[str, ...]:
+        moves: list[str] = []
+        x, y = cell
+        while dist[x, y] > 0:
+            for name in MOVE_ORDER:
+                dx, dy = DIRECTIONS[name]
+                px, py = x - dx, y - dy
+                if self._in((px, py)) and dist[px, py] == dist[x, y] - 1:
+                    moves.append(name)
+                    x, y = px, py
+                    break
+            else:  # pragma: no cover - a distance field always has a predecessor
+                raise AssertionError("broken distance field")
+        return tuple(reversed(moves))
+
+    def facts(self) -> list[str]:
+        """``known(X)`` and ``reachable(X)`` facts."""
+        out = [f"known({x})" for x in sorted(self.known)]
+        out += [f"reachable({x})" for x in sorted(self.reachable())]
+        return out
+
+
+def _shift(array: np.ndarray, dx: int, dy: int, fill=False) -> np.ndarray:
+    """``out[c] = array[c - (dx, dy)]``: the value at the cell ``(dx, dy)`` behind each cell."""
+    out = np.full_like(array, fill)
+    w, h = array.shape
+    xs_out = slice(max(dx, 0), w + min(dx, 0))
+    xs_in = slice(max(-dx, 0), w + min(-dx, 0))
+    ys_out = slice(max(dy, 0), h + min(dy, 0))
+    ys_in = slice(max(-dy, 0), h + min(-dy, 0))
+    out[xs_out, ys_out] = array[xs_in, ys_in]
+    return out

@@ -1,0 +1,331 @@
+"""High-level actions over a MarsEnv; each call yields one transition record.
+
+    skills = Skills(MarsEnv("terrain"), run_seed=0)
+    skills.begin_episode(seed=7, episode=0)
+    result = skills.run("collect(tree)")      # SkillResult(transition, steps, reward, done)
+
+Actions (terms, as in the shared vocabulary) and what success means:
+
+* ``collect(M)``, ``drink(M)``: navigate until facing M, then ``do``; success = Mars's mine
+  succeeded (an entry for M exists and every ``require`` item is held), even if nothing was
+  received. ``drink`` is the same mechanics, named for a drinkable material.
+* ``place(X)`` (stone, table, furnace, plant): ``place_X`` on the cell in front, no navigation.
+* ``make(X)``: ``make_X`` where the player stands.
+* ``sleep``: accepted when energy is below its maximum; the skill then sleeps until woken.
+* ``eat(plant)``: navigate to a ripe plant (else any plant) and ``do``; success = ate a ripe plant.
+* ``attack(C)``, ``eat(C)`` for a creature: navigate, then hit until it dies (re-navigating if it
+  moves, at most :data:`MAX_HITS` hits); success = killed it (and, for ``eat``, it was eatable).
+  These are marked ``stochastic``: creatures move at random and their health is hidden.
+* ``go_to(X)``: plan over the map seen so far (:class:`~walle_asp.envs.mars.scene.Scene`), follow
+  the plan, mark cells that refuse a move, replan; success = now facing X. It fails at once,
+  deterministically, when X is not ``reachable``; a failure after that is marked ``stochastic``
+  (the creatures or the map that defeated it are not in the facts).
+* primitives ``move(D)``, ``do``, ``noop``. A move's outcome depends on a cell the facts do not
+  show, so it is marked ``stochastic``.
+
+A skill that must reach its target and cannot is recorded as the failed ``go_to(X)`` instead.
+Otherwise ``before`` is the state right before the final primitive(s) and ``steps`` counts every
+primitive the skill used. While the player sleeps (energy below max) every action is replaced by
+sleep: a skill whose first primitive is replaced stops there and fails.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+import clingo
+
+from walle_asp.errors import EnvError
+from walle_asp.records import Transition
+
+from . import state as state_facts
+from .engine import DIRECTIONS
+from .scene import CREATURE_KINDS, Scene
+from .world import MATERIALS, MAKEABLE, PLACEABLE
+
+log = logging.getLogger(__name__)
+
+MAX_HITS = 12
+MAX_REPLANS = 8
+CREATURES = ("cow", "zombie", "skeleton")
+EATABLE_TARGETS = CREATURES + ("plant",)
+
+
+@dataclass(frozen=True)
+class SkillResult:
+    transition: Transition
+    steps: int
+    reward: float
+    done: bool
+
+
+@dataclass
+class _Nav:
+    ok: bool
+    reason: str
+    stochastic: bool
+
+
+class Skills:
+    """Runs high-level actions on ``env`` with map memory ``scene`` and records transitions."""
+
+    def __init__(self, env, scene: Scene | None = None, *, run_seed: int = 0):
+        self.env = env
+        self.scene = scene or Scene(env.engine.area)
+        self.run_seed = run_seed
+        self.episode = 0
+        self.index = 0
+        self._steps = 0
+        self._reward = 0.0
+        self._budget: int | None = None
+
+    # ------------------------------------------------------------------ episode and state
+
+    def begin_episode(self, seed: int, episode: int = 0) -> list[str]:
+        """Reset the env with ``seed`` and the map memory; return the first state's facts."""
+        self.env.reset(seed)
+        self.episode = episode
+        self.index = 0
+        self.scene.reset()
+        self.scene.observe(self.env)
+        return self.state()
+
+    def state(self) -> list[str]:
+        return state_facts.facts(self.env, self.scene)
+
+    @property
+    def done(self) -> bool:
+        return self.env.done
+
+    def primitive(self, name: str) -> dict:
+        """One env step by crafter action name, keeping the map memory current."""
+        start = self.scene.pos
+        direction = name[len("move_"):] if name.startswith("move_") else None
+        if direction:
+            dx, dy = DIRECTIONS[direction]
+            material, obj = self.env.engine.world[(start[0] + dx, start[1] + dy)]
+        _, reward, _, info = self.env.step(name)
+        self._steps += 1
+        self._reward += reward
+        self.scene.observe(self.env)
+        if direction and info["outcome"].kind == "move":
+            self.scene.note_move(direction, start, self.scene.pos != start, material, obj is not None)
+        return info
+
+    # ------------------------------------------------------------------ running one action
+
+    def run(self, action: str, max_steps: int | None = None) -> SkillResult:
+        """Run ``action`` (a term string) using at most ``max_steps`` primitive steps."""
+        if self.env.done:
+            raise EnvError("the episode is over; call begin_episode()")
+        name, arg = _parse_action(action)
+        self._steps = 0
+        self._reward = 0.0
+        self._budget = max_steps
+        start_step = self.env.step_count
+        handler = getattr(self, f"_do_{name}")
+        before, observation, term, success, feedback, stochastic = handler(arg)
+        transition = Transition(
+            id=f"{self.env.world.name}-s{self.run_seed}-e{self.episode}-t{self.index}",
+            before=before,
+            action=term,
+            success=success,
+            after=self.state(),
+            feedback=feedback,
+            env="mars",
+            world=self.env.world.name,
+            episode=self.episode,
+            step=start_step,
+            steps=self._steps,
+            stochastic=stochastic,
+            observation=observation,
+        )
+        self.index += 1
+        return SkillResult(transition, self._steps, self._reward, self.env.done)
+
+    def _left(self) -> int:
+        return 10 ** 9 if self._budget is None else self._budget - self._steps
+
+    def _snapshot(self) -> tuple[list[str], str]:
+        return self.state(), self.env.text_observation()
+
+    def _single(self, term: str, primitive: str):
+        before, observation = self._snapshot()
+        if self._left() <= 0:
+            return before, observation, term, False, "no steps left", False
+        info = self.primitive(primitive)
+        outcome = info["outcome"]
+        if outcome.kind == "asleep":
+            return before, observation, term, False, "I am sleeping. ", False
+        return before, observation, term, outcome.success, info["event"], False
+
+    def _do_place(self, item: str):
+        return self._single(f"place({item})", f"place_{item}")
+
+    def _do_make(self, item: str):
+        return self._single(f"make({item})", f"make_{item}")
+
+    def _do_noop(self, _):
+        before, observation = self._snapshot()
+        info = self.primitive("noop")
+        return before, observation, "noop", True, info["event"], False
+
+    def _do_do(self, _):
+        return self._single("do", "do")
+
+    def _do_move(self, direction: str):
+        before, observation = self._snapshot()
+        info = self.primitive(f"move_{direction}")
+        outcome = info["outcome"]
+        if outcome.kind == "asleep":
+            return before, observation, f"move({direction})", False, "I am sleeping. ", False
+        return before, observation, f"move({direction})", outcome.success, info["event"], True
+
+    def _do_sleep(self, _):
+        before, observation = self._snapshot()
+        info = self.primitive("sleep")
+        accepted = info["outcome"].success
+        while accepted and self.env.player.sleeping and not self.env.done and self._left() > 0:
+            self.primitive("noop")
+        return before, observation, "sleep", accepted, f"task_complete: {'success' if accepted else 'failed'}", False
+
+    def _do_go_to(self, target: str):
+        before, observation = self._snapshot()
+        nav = self._navigate(target)
+        feedback = f"go_to({target}): {nav.reason}"
+        return before, observation, f"go_to({target})", nav.ok, feedback, (not nav.ok) and nav.stochastic
+
+    def _mine(self, term: str, material: str):
+        start, start_obs = self._snapshot()
+        nav = self._navigate(material)
+        if not nav.ok:
+            return start, start_obs, f"go_to({material})", False, f"go_to({material}): {nav.reason}", nav.stochastic
+        return self._single(term, "do")
+
+    def _do_collect(self, material: str):
+        return self._mine(f"collect({material})", material)
+
+    def _do_drink(self, material: str):
+        return self._mine(f"drink({material})", material)
+
+    def _do_eat(self, target: str):
+        if target == "plant":
+            aim = "ripe_plant" if "ripe_plant" in self.scene.reachable() else "plant"
+            start, start_obs = self._snapshot()
+            nav = self._navigate(aim)
+            if not nav.ok:
+                return start, start_obs, f"go_to({aim})", False, f"go_to({aim}): {nav.reason}", nav.stochastic
+            before, observation = self._snapshot()
+            info = self.primitive("do") if self._left() > 0 else None
+            ate = bool(info and info["outcome"].kind == "do_object" and info["outcome"].ate)
+            return before, observation, "eat(plant)", ate, info["event"] if info else "no steps left", False
+        return self._hit(f"eat({target})", target, need_eatable=True)
+
+    def _do_attack(self, target: str):
+        return self._hit(f"attack({target})", target, need_eatable=False)
+
+    def _hit(self, term: str, target: str, need_eatable: bool):
+        start, start_obs = self._snapshot()
+        nav = self._navigate(target)
+        if not nav.ok:
+            return start, start_obs, f"go_to({target})", False, f"go_to({target}): {nav.reason}", nav.stochastic
+        before, observation = self._snapshot()
+        hits_allowed = MAX_HITS if target in CREATURES else 1
+        feedback = ""
+        killed = ate = False
+        hits = 0
+        while hits < hits_allowed and not self.env.done and self._left() > 0:
+            if state_facts.facing_of(self.env) != target:
+                if not self._navigate(target).ok:
+                    break
+                if self.env.done or self._left() <= 0:
+                    break
+            info = self.primitive("do")
+            hits += 1
+            outcome = info["outcome"]
+            feedback = info["event"]
+            if outcome.kind == "asleep":
+                break
+            if outcome.killed == target:
+                killed, ate = True, outcome.ate
+                break
+        success = killed and (ate or not need_eatable)
+        return before, observation, term, success, feedback or "no steps left", True
+
+    # ------------------------------------------------------------------ navigation
+
+    def plan_length(self, target: str) -> int | None:
+        """The number of moves the current plan to ``target`` needs (None if not reachable)."""
+        plan = self.scene.plan(target)
+        return None if plan is None else len(plan.moves)
+
+    def _navigate(self, target: str) -> _Nav:
+        if state_facts.facing_of(self.env) == target:
+            return _Nav(True, "already facing it", False)
+        plan = self.scene.plan(target)
+        if plan is None:
+            reason = "nothing of that kind is known" if target not in self.scene.known else "not reachable over the map seen so far"
+            return _Nav(False, reason, False)
+        limit = min(self._left(), 3 * len(plan.moves) + 20)
+        used = 0
+        replans = 0
+        first = True
+        while True:
+            for move in plan.moves:
+                if self.env.done:
+                    return _Nav(False, "the episode ended", True)
+                if used >= limit:
+                    return _Nav(False, f"gave up after {used} moves", True)
+                dx, dy = DIRECTIONS[move]
+                cell = (self.scene.pos[0] + dx, self.scene.pos[1] + dy)
+                expect_enter = bool(self.scene._in(cell) and self.scene.enterable()[cell])
+                start = self.scene.pos
+                info = self.primitive(f"move_{move}")
+                used += 1
+                if info["outcome"].kind == "asleep":
+                    return _Nav(False, "I am sleeping", not first)
+                first = False
+                if (self.scene.pos != start) != expect_enter or not self._still_there(plan):
+                    break
+            else:
+                if state_facts.facing_of(self.env) == target:
+                    return _Nav(True, f"reached in {used} moves", False)
+            if self.env.done:
+                return _Nav(False, "the episode ended", True)
+            if state_facts.facing_of(self.env) == target:
+                return _Nav(True, f"reached in {used} moves", False)
+            replans += 1
+            plan = self.scene.plan(target)
+            if plan is None:
+                return _Nav(False, f"no path left after {used} moves", True)
+            if replans > MAX_REPLANS:
+                return _Nav(False, f"gave up after {replans} replans", True)
+
+    def _still_there(self, plan) -> bool:
+        content = self.scene.objects.get(plan.cell)
+        if plan.target in CREATURE_KINDS:
+            return content == plan.target
+        return content is None and self.scene._label(int(self.scene.material[plan.cell])) == plan.target
+
+
+def _parse_action(action: str) -> tuple[str, str | None]:
+    try:
+        symbol = clingo.parse_term(action)
+    except (RuntimeError, ValueError):
+        raise EnvError(f"not an action term: {action!r}") from None
+    if symbol.type != clingo.SymbolType.Function:
+        raise EnvError(f"not an action term: {action!r}")
+    name, args = symbol.name, [str(a) for a in symbol.arguments]
+    allowed = {
+        "collect": MATERIALS, "drink": MATERIALS, "place": PLACEABLE, "make": MAKEABLE,
+        "attack": CREATURE_KINDS, "eat": EATABLE_TARGETS, "go_to": MATERIALS + CREATURE_KINDS,
+        "move": tuple(DIRECTIONS),
+    }
+    if name in ("sleep", "do", "noop") and not args:
+        return name, None
+    if name in allowed and len(args) == 1:
+        if args[0] not in allowed[name]:
+            raise EnvError(f"{action}: expected {name}(X) with X one of {', '.join(allowed[name])}")
+        return name, args[0]
+    raise EnvError(f"unknown action {action!r}; expected collect(M), drink(M), place(X), make(X), attack(C), eat(X), sleep, go_to(X), move(D), do or noop")
