@@ -45,7 +45,12 @@ from .solver import Session, Source
 log = logging.getLogger(__name__)
 
 ENCODING = "select.lp"
-SOLVER_ARGS = ("--opt-strategy=usc", "--heuristic=Domain")
+# Measured with benchmarks/select.py --compare: without a binding budget the problem is a set
+# cover, which core-guided search proves at once; with one it is a maximum coverage problem, where
+# core-guided search stalls (its cores span the budget) and model-improving search from the greedy
+# answer does best.
+LOOSE_ARGS = ("--opt-strategy=usc",)
+BUDGETED_ARGS = ("--opt-strategy=bb,hier", "--heuristic=Domain")
 PRECISION_DENOMINATOR = 1000  # min_precision is read to the nearest 1/1000: the encoding's tau/tau_scale
 
 _CONSTANT = re.compile(r"^_*[a-z][A-Za-z0-9_']*$")
@@ -452,22 +457,20 @@ def components(reduced: Reduced) -> list[list[Candidate]]:
     return sorted(parts.values(), key=lambda part: (len(part), part[0].id))
 
 
-def _best_split(values: Sequence[Sequence[tuple[int, ...]]], budget: int) -> tuple[list[int], tuple[int, ...]]:
-    """How many rules each part gets: maximise the summed objective with at most ``budget`` in all.
+def _best_split(values: Sequence[Sequence[int]], budget: int) -> tuple[list[int], int]:
+    """How many rules each part gets: maximise the summed value with at most ``budget`` in all.
 
-    ``values[p][k]`` is part ``p``'s best objective with at most ``k`` rules (k from 0).
+    ``values[p][k]`` is part ``p``'s best value with at most ``k`` rules (k from 0).
     """
-    width = len(values[0][0]) if values else 1
-    zero = (0,) * width
-    best = [zero] * (budget + 1)
+    best = [0] * (budget + 1)
     choices: list[list[int]] = []
     for table in values:
         merged, chosen = [], []
         for b in range(budget + 1):
-            top, top_k = None, 0
-            for k in range(min(b, len(table) - 1) + 1):
-                total = tuple(x + y for x, y in zip(best[b - k], table[k]))
-                if top is None or total > top:
+            top, top_k = best[b] + table[0], 0
+            for k in range(1, min(b, len(table) - 1) + 1):
+                total = best[b - k] + table[k]
+                if total > top:
                     top, top_k = total, k
             merged.append(top)
             chosen.append(top_k)
@@ -480,6 +483,12 @@ def _best_split(values: Sequence[Sequence[tuple[int, ...]]], budget: int) -> tup
     return split, best[budget]
 
 
+def _packed(answer: _Answer, scale: int) -> int:
+    """The objective as one number, ordered as ``answer.key`` while sums stay below ``scale``."""
+    covered, rules, literals = answer.key
+    return (covered * scale + rules) * scale + literals
+
+
 @dataclass
 class _Outcome:
     answer: _Answer | None
@@ -488,53 +497,73 @@ class _Outcome:
     solve_seconds: float = 0.0
     parts: int = 1
 
+    def add_times(self, search: _Search) -> None:
+        self.ground_seconds += search.ground_seconds
+        self.solve_seconds += search.solve_seconds
+
 
 def _solve_whole(reduced: Reduced, threshold: Fraction, budget: int | None, seed: Sequence[str], floor: int, deadline: float, args: Sequence[str]) -> _Outcome:
     search = _Search(reduced, reduced.kept, threshold, args, budget=budget, seed=seed, floor=floor)
     answer, bound = search.solve(deadline - time.perf_counter())
-    return _Outcome(answer, bound, search.ground_seconds, search.solve_seconds)
+    outcome = _Outcome(answer, bound)
+    outcome.add_times(search)
+    return outcome
 
 
-def _solve_by_parts(reduced: Reduced, parts: list[list[Candidate]], threshold: Fraction, budget: int, seed: Sequence[str], deadline: float, args: Sequence[str]) -> _Outcome:
+def _part_profile(reduced: Reduced, part: list[Candidate], threshold: Fraction, most: int, unlimited: _Answer | None, deadline: float, args: Sequence[str], outcome: _Outcome) -> tuple[list[_Answer], list[int]]:
+    """The part's best answer and a coverage bound for each budget 0..``most``.
+
+    ``unlimited`` is the part's proven optimum without a budget, if known: a budget of its size
+    or more cannot do better, so those budgets are not solved.
+    """
+    weight = _weight(reduced, part)
+    lower, upper = [_NOTHING], [0]
+    search: _Search | None = None
+    for k in range(1, most + 1):
+        previous = lower[-1]
+        if unlimited is not None and k >= len(unlimited.ids):
+            lower.append(unlimited)
+            upper.append(unlimited.covered)
+            continue
+        if previous.proven and previous.covered == weight:
+            lower.append(previous)
+            upper.append(weight)
+            continue
+        remaining = deadline - time.perf_counter()
+        if remaining <= 0:
+            lower.append(_Answer(previous.ids, previous.covered, previous.literals, False))
+            upper.append(weight)
+            continue
+        if search is None:
+            search = _Search(reduced, part, threshold, args, limits=most)
+        found, bound = search.solve(remaining, limit=k)
+        if found is not None and found.proven:
+            lower.append(found)
+        else:
+            better = found if found is not None and found.key > previous.key else previous
+            lower.append(_Answer(better.ids, better.covered, better.literals, False))
+        upper.append(bound)
+    if search is not None:
+        outcome.add_times(search)
+    return lower, upper
+
+
+def _solve_by_parts(reduced: Reduced, parts: list[list[Candidate]], threshold: Fraction, budget: int, unlimited: _Answer | None, deadline: float, args: Sequence[str]) -> _Outcome:
     """Each part's best answer for every budget up to ``budget`` (clingo), then the best split."""
+    outcome = _Outcome(None, 0, parts=len(parts))
     lowers: list[list[_Answer]] = []
     uppers: list[list[int]] = []
-    outcome = _Outcome(None, 0, parts=len(parts))
     for part in parts:
         ids = {c.id for c in part}
-        weight = _weight(reduced, part)
-        lower, upper = [_NOTHING], [0]
-        search: _Search | None = None
-        for k in range(1, min(budget, len(part)) + 1):
-            previous = lower[-1]
-            remaining = deadline - time.perf_counter()
-            if previous.proven and previous.covered == weight:
-                lower.append(previous)
-                upper.append(weight)
-                continue
-            if remaining <= 0:
-                lower.append(_Answer(previous.ids, previous.covered, previous.literals, False))
-                upper.append(weight)
-                continue
-            if search is None:
-                search = _Search(reduced, part, threshold, args, seed=[i for i in seed if i in ids], limits=min(budget, len(part)))
-                outcome.ground_seconds += search.ground_seconds
-            found, bound = search.solve(remaining, limit=k)
-            if found is not None and found.proven:
-                lower.append(found)
-            else:
-                better = found if found is not None and found.key > previous.key else previous
-                lower.append(_Answer(better.ids, better.covered, better.literals, False))
-            upper.append(bound)
-        if search is not None:
-            outcome.solve_seconds += search.solve_seconds
+        own = _answer(reduced, [i for i in unlimited.ids if i in ids], True) if unlimited is not None else None
+        lower, upper = _part_profile(reduced, part, threshold, min(budget, len(part)), own, deadline, args, outcome)
         lowers.append(lower)
         uppers.append(upper)
-    split, _ = _best_split([[a.key for a in lower] for lower in lowers], budget)
+    scale = 1 + len(reduced.kept) + sum(c.size for c in reduced.kept)
+    split, _ = _best_split([[_packed(a, scale) for a in lower] for lower in lowers], budget)
     chosen = [lowers[p][k] for p, k in enumerate(split)]
-    ids = [i for answer in chosen for i in answer.ids]
-    outcome.answer = _answer(reduced, ids, all(a.proven for lower in lowers for a in lower))
-    outcome.bound = _best_split([[(u,) for u in upper] for upper in uppers], budget)[1][0]
+    outcome.answer = _answer(reduced, [i for a in chosen for i in a.ids], all(a.proven for lower in lowers for a in lower))
+    outcome.bound = _best_split(uppers, budget)[1]
     return outcome
 
 
@@ -551,15 +580,20 @@ def select(
     budget: int | None,
     min_precision: float = 1.0,
     timeout: float = 10.0,
-    solver_args: Sequence[str] = SOLVER_ARGS,
+    *,
+    loose_args: Sequence[str] = LOOSE_ARGS,
+    budgeted_args: Sequence[str] = BUDGETED_ARGS,
     decompose: bool = True,
 ) -> SelectionResult:
     """The optimal selection, or (after ``timeout`` seconds of search) the best found and a bound.
 
     ``budget`` None means no limit on the number of rules. Never covers less than :func:`greedy`.
-    With a budget that binds and rules that split into parts sharing no transition, each part
-    is solved for every budget and the parts' answers are combined by dynamic programming
-    (exact: the objective adds up over parts); otherwise the whole problem is one solve.
+
+    The problem is first solved without the budget (``loose_args``); if that optimum fits the
+    budget, it is the answer. Otherwise, if the rules split into parts that share no transition,
+    each part is solved for every budget it could use (``budgeted_args``) and the parts' answers
+    are combined by dynamic programming, which is exact because the objective adds up over parts;
+    if they do not split, the whole problem is solved with the budget.
     """
     start = time.perf_counter()
     _check_budget(budget)
@@ -571,12 +605,17 @@ def select(
     seed = sorted({reduced.stands_for.get(i, i) for i in greedy_ids})
     deadline = time.perf_counter() + timeout
 
-    binding = budget is not None and budget < len(reduced.kept)
-    parts = components(reduced) if binding and decompose else []
-    if len(parts) > 1:
-        outcome = _solve_by_parts(reduced, parts, threshold, budget, seed, deadline, solver_args)
-    else:
-        outcome = _solve_whole(reduced, threshold, budget if binding else None, seed, greedy_covered, deadline, solver_args)
+    outcome = _solve_whole(reduced, threshold, None, seed, greedy_covered if budget is None else 0, deadline, loose_args)
+    unlimited = outcome.answer if outcome.answer is not None and outcome.answer.proven else None
+    if budget is not None and (unlimited is None or len(unlimited.ids) > budget):
+        loose = outcome
+        parts = components(reduced) if decompose else []
+        if len(parts) > 1:
+            outcome = _solve_by_parts(reduced, parts, threshold, budget, unlimited, deadline, budgeted_args)
+        else:
+            outcome = _solve_whole(reduced, threshold, budget, seed, greedy_covered, deadline, budgeted_args)
+        outcome.ground_seconds += loose.ground_seconds
+        outcome.solve_seconds += loose.solve_seconds
 
     answer, method = outcome.answer, "clingo"
     if answer is None or answer.covered < greedy_covered:
