@@ -68,6 +68,12 @@ class Explorer:
             self._episode(episode)
         return self.transitions
 
+    def run_episode(self, episode: int) -> list[Transition]:
+        """Run episode number ``episode`` alone and return its transitions (also kept in order)."""
+        start = len(self.transitions)
+        self._episode(episode)
+        return self.transitions[start:]
+
     # ------------------------------------------------------------------ one episode
 
     def _episode(self, episode: int) -> None:
@@ -159,15 +165,19 @@ class Explorer:
         return None
 
     def _threats_close(self) -> list[str]:
-        """Creatures within 3 cells whose melee hurts (the world's ``npc_objects`` say so)."""
+        """Creatures close enough to hurt: melee within 3 cells, arrows within 5 (per ``npc_objects``)."""
         px, py = self.scene.pos
         out = set()
         for (x, y), kind in self.scene.visible.items():
             spec = self.world.npc_objects.get(kind)
-            if spec is not None and kind in CREATURES and spec.attackable and spec.closable_health_damage_func < 0:
-                if abs(x - px) + abs(y - py) <= 3:
-                    out.add(kind)
-        return sorted(out)
+            if spec is None or kind not in CREATURES:
+                continue
+            distance = abs(x - px) + abs(y - py)
+            melee = spec.attackable and spec.closable_health_damage_func < 0 and not spec.arrowable and distance <= 3
+            shooter = spec.arrowable and spec.arrow_damage_func < 0 and distance <= 5
+            if melee or shooter:
+                out.add((distance, kind))
+        return [kind for _, kind in sorted(out)]
 
     def _drink_sources(self) -> list[str]:
         out = []
@@ -199,7 +209,7 @@ class Explorer:
             weight = 0.9 if material in reachable else (0.15 if material in known else 0.05)
             kind = "drink" if material in self.world.drink else "collect"
             options.append((f"{kind}({material})", weight))
-        for target in MATERIALS + tuple(CREATURES) + ("plant", "ripe_plant", "arrow"):
+        for target in MATERIALS + tuple(CREATURES) + ("plant", "ripe_plant"):
             options.append((f"go_to({target})", 0.12 if target in reachable else 0.04))
         for kind in seen_kinds:
             if kind in CREATURES and kind in reachable:

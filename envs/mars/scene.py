@@ -45,11 +45,15 @@ class Beliefs:
 
 @dataclass(frozen=True)
 class Plan:
-    """Moves (direction names) that end facing ``cell``, which held ``target`` when planned."""
+    """Moves (direction names) that end facing ``cell``, which held ``target`` when planned.
+
+    ``positions[i]`` is where the player should stand after ``moves[i]``.
+    """
 
     target: str
     moves: tuple[str, ...]
     cell: tuple[int, int]
+    positions: tuple[tuple[int, int], ...] = ()
 
 
 class Scene:
@@ -261,7 +265,15 @@ class Scene:
             return Plan(target, (), goal)
         via_turn = dist[x, y] >= 0 and dist[x, y] + 1 == total and self._in(goal) and self.turnable()[goal]
         stand = (x, y) if via_turn else (x - dx, y - dy)
-        return Plan(target, self._path_to(dist, stand) + (name,), goal)
+        moves = self._path_to(dist, stand) + (name,)
+        positions = []
+        here = self.pos
+        for move in moves[:-1]:
+            mx, my = DIRECTIONS[move]
+            here = (here[0] + mx, here[1] + my)
+            positions.append(here)
+        positions.append(stand if via_turn else (x, y))
+        return Plan(target, moves, goal, tuple(positions))
 
     def _in(self, cell) -> bool:
         return 0 <= cell[0] < self.area[0] and 0 <= cell[1] < self.area[1]

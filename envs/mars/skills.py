@@ -272,21 +272,17 @@ class Skills:
         replans = 0
         first = True
         while True:
-            for move in plan.moves:
+            for move, expected in zip(plan.moves, plan.positions):
                 if self.env.done:
                     return _Nav(False, "the episode ended", True)
                 if used >= limit:
                     return _Nav(False, f"gave up after {used} moves", True)
-                dx, dy = DIRECTIONS[move]
-                cell = (self.scene.pos[0] + dx, self.scene.pos[1] + dy)
-                expect_enter = bool(self.scene._in(cell) and self.scene.enterable()[cell])
-                start = self.scene.pos
                 info = self.primitive(f"move_{move}")
                 used += 1
                 if info["outcome"].kind == "asleep":
                     return _Nav(False, "I am sleeping", not first)
                 first = False
-                if (self.scene.pos != start) != expect_enter or not self._still_there(plan):
+                if self.scene.pos != expected or not self._still_there(plan):
                     break
             else:
                 if state_facts.facing_of(self.env) == target:
