@@ -36,11 +36,14 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 
 import clingo
+import clingo.ast
 
+from .consistency import fire_table
 from .errors import BadInputError, SolverError
 from .greedy import greedy_cover
+from .records import Rule, RuleSet, Transition
 from .resources import encoding
-from .solver import Session, Source
+from .solver import Session, Source, parse_ast
 
 log = logging.getLogger(__name__)
 
@@ -645,3 +648,130 @@ def select(
         solve_seconds=outcome.solve_seconds,
         ground_seconds=outcome.ground_seconds,
     )
+
+
+# ---------------------------------------------------------------- rule files in, rule set out
+
+
+@dataclass(frozen=True)
+class RuleSelection:
+    """A selection made from rule sets: the result, and the rule set to write."""
+
+    result: SelectionResult
+    ruleset: RuleSet
+    selected_rules: tuple[Rule, ...]
+    prior_kept: tuple[str, ...]
+    prior_dropped: tuple[str, ...]
+    stochastic: int  # failures the world drew at random, never counted as mispredicted
+
+
+def _body_predicates(clause: str, name: str) -> tuple[int, set[tuple[str, int]]]:
+    """The number of body literals of ``clause`` (all its rules) and the predicates they read."""
+    literals = 0
+    used: set[tuple[str, int]] = set()
+
+    def walk(node: clingo.ast.AST) -> None:
+        if node.ast_type == clingo.ast.ASTType.SymbolicAtom and node.symbol.ast_type == clingo.ast.ASTType.Function:
+            used.add((node.symbol.name, len(node.symbol.arguments)))
+        for key in node.child_keys:
+            child = getattr(node, key)
+            for item in child if isinstance(child, Sequence) else [child]:
+                if isinstance(item, clingo.ast.AST):
+                    walk(item)
+
+    def visit(statement: clingo.ast.AST) -> None:
+        nonlocal literals
+        if statement.ast_type == clingo.ast.ASTType.Rule:
+            literals += len(statement.body)
+            for element in statement.body:
+                walk(element)
+
+    parse_ast(Source(name, clause), visit)
+    return literals, used
+
+
+def _auxiliaries_used(rules: Sequence[Rule], available: Sequence[Rule]) -> list[Rule]:
+    """The auxiliary definitions in ``available`` that ``rules`` read, directly or through others."""
+    by_signature = {}
+    for rule in available:
+        if rule.kind == "aux":
+            predicate, arity = rule.id.rsplit("/", 1)
+            by_signature[(predicate, int(arity))] = rule
+    needed: dict[str, Rule] = {}
+    pending = list(rules)
+    while pending:
+        rule = pending.pop()
+        for signature in _body_predicates(rule.clause, rule.id)[1]:
+            aux = by_signature.get(signature)
+            if aux is not None and aux.id not in needed:
+                needed[aux.id] = aux
+                pending.append(aux)
+    return sorted(needed.values(), key=lambda r: r.id)
+
+
+def select_rules(
+    candidates: RuleSet,
+    transitions: Sequence[Transition],
+    *,
+    prior: RuleSet | None = None,
+    budget: int | None,
+    min_precision: float = 1.0,
+    timeout: float = 10.0,
+    sources: Sequence[str] = (),
+) -> RuleSelection:
+    """Select among the failure rules of ``candidates`` on ``transitions``, given the ``prior``.
+
+    The prior keeps its failure rules whose precision reaches ``min_precision``; the failures it
+    then misses, except those the world drew at random, are the mispredicted transitions.
+    """
+    threshold = precision_threshold(min_precision)
+    prior_rules = list(prior.rules) if prior is not None else []
+    clash = sorted({r.id for r in prior_rules if r.kind != "aux"} & {r.id for r in candidates.rules if r.kind != "aux"})
+    if clash:
+        raise BadInputError(f"{candidates.path or 'candidates'}: rule {clash[0]!r} is also in the prior {prior.path or ''}".rstrip())
+    table = fire_table([prior, candidates] if prior is not None else [candidates], transitions)
+    failed = frozenset(t.id for t in transitions if not t.success)
+    succeeded = frozenset(t.id for t in transitions if t.success)
+
+    def precise(rule_id: str) -> bool:
+        fires = table.fires.get(rule_id, frozenset())
+        return not fires or Fraction(len(fires & failed), len(fires)) >= threshold
+
+    prior_failure = [r.id for r in prior_rules if r.kind == "fail"]
+    prior_kept = tuple(sorted(i for i in prior_failure if precise(i)))
+    prior_dropped = tuple(sorted(i for i in prior_failure if not precise(i)))
+    explained = frozenset().union(*(table.fires.get(i, frozenset()) for i in prior_kept))
+    random_failures = {t.id for t in transitions if not t.success and t.stochastic}
+    mispredicted = failed - explained - random_failures
+
+    failure_rules = [r for r in candidates.rules if r.kind == "fail"]
+    skipped = [r.id for r in candidates.rules if r.kind in ("effect", "may")]
+    if skipped:
+        log.warning("select: %d effect rule(s) in %s are not failure rules and are left out: %s", len(skipped), candidates.path or "the candidates", ", ".join(skipped))
+    problem = SelectionProblem(
+        candidates=tuple(Candidate(r.id, table.fires.get(r.id, frozenset()), _body_predicates(r.clause, r.id)[0]) for r in failure_rules),
+        failed=failed,
+        succeeded=succeeded,
+        mispredicted=frozenset(mispredicted),
+    )
+    result = select(problem, budget, min_precision, timeout)
+
+    chosen = set(result.selected)
+    selected_rules = []
+    for rule in failure_rules:
+        if rule.id in chosen:
+            fires = table.fires.get(rule.id, frozenset())
+            stats = {"support": len(fires & failed), "contradicts": len(fires & succeeded), "covers": len(fires & mispredicted)}
+            selected_rules.append(rule.model_copy(update={"provenance": rule.provenance.model_copy(update=stats)}))
+    kept_prior = [r for r in prior_rules if r.id not in prior_dropped]
+    kept_ids = {r.id for r in kept_prior}
+    auxiliaries = [r for r in _auxiliaries_used(selected_rules, candidates.rules) if r.id not in kept_ids]
+    precision_text = "" if threshold == 1 else f", min precision {min_precision:g}"
+    header = candidates.header.model_copy(
+        update={
+            "title": f"{len(selected_rules)} of {len(failure_rules)} candidate rules selected by walle-asp select (budget {'none' if budget is None else budget}{precision_text}), covering {result.covered} of {result.mispredicted} mispredicted transitions{'' if result.optimal else ' (optimum not proven)'}",
+            "source": tuple(sources) or candidates.header.source,
+        }
+    )
+    ruleset = RuleSet(header=header, rules=tuple(kept_prior + auxiliaries + selected_rules))
+    return RuleSelection(result, ruleset, tuple(selected_rules), prior_kept, prior_dropped, len(random_failures))
