@@ -60,8 +60,9 @@ def extract_clauses(text: str) -> list[str]:
     """The ASP clauses in a model's answer, in order, each on one line and ending with ``.``.
 
     Code fences are preferred when present. A statement counts when it holds a rule head
-    (``fails(``, ``effect(``, ``may(``), taken from that head on; failing that, statements with
-    ``:-`` are returned so that the gate can say what is wrong with them.
+    (``fails(``, ``effect(``, ``may(``), taken from that head on, and so does a directive
+    (``#script``...); failing that, statements with ``:-`` are returned, so that the gate can say
+    what is wrong with them.
     """
     fenced = [block for block in _FENCE.findall(text) if block.strip()]
     body = "\n".join(fenced) if fenced else text
@@ -70,7 +71,9 @@ def extract_clauses(text: str) -> list[str]:
     found: list[str] = []
     for statement in statements:
         match = _RULE_HEAD.search(statement)
-        if match:
+        if statement.startswith("#"):
+            found.append(statement)  # a directive goes to the gate, which refuses it by name
+        elif match:
             found.append(statement[match.start() :])
     if not found:
         found = [_without_prose_prefix(s) for s in statements if ":-" in s]

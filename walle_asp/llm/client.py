@@ -237,8 +237,10 @@ class LLMClient:
             call["api_key"] = self._api_key
         attempts = self.config.max_attempts
         for attempt in range(1, attempts + 1):
+            started = time.perf_counter()
             try:
                 response = litellm.completion(**call)
+                log.debug("%s: answered in %.2f s", describe, time.perf_counter() - started)
                 break
             except Exception as exc:  # litellm maps every provider failure onto its exception types
                 kind = classify_error(exc, litellm)

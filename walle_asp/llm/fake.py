@@ -7,7 +7,8 @@ Each request takes the next step: a string is the answer, a callable gets the me
 returns the answer, a :class:`Raise` raises the named litellm exception
 (``RateLimitError``, ``Timeout``, ``APIConnectionError``, ``InternalServerError``,
 ``AuthenticationError``, ``BadRequestError``...). A script that runs out raises
-``BadRequestError`` saying so. ``script.requests`` keeps every message list received.
+``BadRequestError`` saying so. ``script.requests`` keeps every message list received, ``script.parameters`` the parameters
+and timeout of each.
 
 The provider is registered in ``litellm.custom_provider_map``, so a fake request goes through
 litellm's real completion path (parameter handling, exception mapping, response objects).
@@ -75,7 +76,7 @@ def _make_handler(litellm: Any):
                     raise litellm.BadRequestError(message=f"no fake script named {name!r}", model=model, llm_provider=PROVIDER)
                 index = len(current.requests)
                 current.requests.append([dict(m) for m in messages])
-                current.parameters.append(dict(kwargs.get("optional_params") or {}))
+                current.parameters.append({**(kwargs.get("optional_params") or {}), "timeout": kwargs.get("timeout")})
             if index >= len(current.steps):
                 raise litellm.BadRequestError(
                     message=f"fake script {name!r} has no answer left ({len(current.steps)} scripted)", model=model, llm_provider=PROVIDER

@@ -11,8 +11,8 @@ from collections.abc import Iterable, Sequence
 from ..records import Transition
 
 INDUCE_VERSION = "induce-v1"
-TRANSLATE_VERSION = "translate-v1"
-REPAIR_VERSION = "repair-v1"
+TRANSLATE_VERSION = "translate-v3"
+REPAIR_VERSION = "repair-v3"
 PRIOR_VERSION = "prior-v1"
 
 SYSTEM = (
@@ -30,15 +30,20 @@ An effect rule:  effect(r_NAME, T, lost(ITEM, N)) :- occurs(T, ACTION), not fail
                  (or gained(ITEM, N) instead of lost(ITEM, N))
 Use only these predicates, no helper predicates, variables in capitals, constants in lower case."""
 
+# Failure examples come last: a small model copies most from the turns nearest its own.
 FEW_SHOT = (
+    ("Placing a table uses up 1 wood.",
+     "effect(r_table_cost, T, lost(wood, 1)) :- occurs(T, place(table)), not failed(T)."),
+    ("Collecting a tree gives the player 1 wood.",
+     "effect(r_tree_wood, T, gained(wood, 1)) :- occurs(T, collect(tree)), not failed(T)."),
     ("Placing a table fails when the player has fewer than 2 wood.",
      "fails(r_table_wood, T) :- occurs(T, place(table)), count(T, wood, N), N < 2."),
     ("Making a wood pickaxe fails unless the player is near a table.",
      "fails(r_pickaxe_table, T) :- occurs(T, make(wood_pickaxe)), not holds(T, near(table))."),
+    ("Attacking a zombie fails when the player is sleeping.",
+     "fails(r_attack_sleeping, T) :- occurs(T, attack(zombie)), holds(T, sleeping)."),
     ("Collecting stone fails when the player has no wood pickaxe.",
      "fails(r_stone_pickaxe, T) :- occurs(T, collect(stone)), count(T, wood_pickaxe, 0)."),
-    ("Placing a table uses up 1 wood.",
-     "effect(r_table_cost, T, lost(wood, 1)) :- occurs(T, place(table)), not failed(T)."),
 )
 
 
@@ -80,29 +85,29 @@ def induce_messages(mispredicted: Sequence[Transition], correct: Sequence[Transi
     lines += [
         "",
         f"Write at most {max_rules} short rules in plain English that explain the wrong predictions, "
-        'such as "Placing a table fails when the player has fewer than 3 wood." or "Making a stone pickaxe uses up 2 stone." '
+        'such as "Making a bed fails when the player has fewer than 3 wool." or "Making a bed uses up 3 wool." '
         'One rule per line, each line starting with "- ". No other text.',
     ]
     return [{"role": "system", "content": SYSTEM}, {"role": "user", "content": "\n".join(lines)}]
 
 
 def translate_messages(rule: str, transitions: Sequence[Transition] = ()) -> list[dict[str, str]]:
-    lines = ["Translate a game rule into one ASP clause.", "", VOCABULARY, "", "Examples:"]
-    for text, clause in FEW_SHOT:
-        lines += [f"Rule: {text}", f"ASP: {clause}", ""]
+    """The instruction and vocabulary as the system message, the examples as earlier turns of the
+    conversation (small models follow those far better than examples inside one message)."""
+    system = ["Translate each game rule into one ASP clause. Answer with the clause only.", "", VOCABULARY]
     actions, fluents = names_seen(transitions)
     if actions:
-        lines += [f"Actions in this game: {', '.join(actions)}", f"Fluents in this game: {', '.join(fluents)}", ""]
-    lines += [f"Rule: {rule}", "ASP:"]
-    return [{"role": "system", "content": SYSTEM}, {"role": "user", "content": "\n".join(lines)}]
+        system += ["", f"Actions in this game: {', '.join(actions)}", f"Fluents in this game: {', '.join(fluents)}"]
+    messages = [{"role": "system", "content": "\n".join(system)}]
+    for text, clause in FEW_SHOT:
+        messages += [{"role": "user", "content": f"Rule: {text}"}, {"role": "assistant", "content": clause}]
+    messages.append({"role": "user", "content": f"Rule: {rule}"})
+    return messages
 
 
 def repair_message(clause: str, problems: Sequence[str]) -> dict[str, str]:
     listed = "\n".join(f"  {p}" for p in problems)
-    text = (
-        f"clingo rejected this clause:\n  {clause}\n{listed}\n"
-        "Write the corrected clause, only the clause, in the vocabulary above.\nASP:"
-    )
+    text = f"clingo rejected this clause:\n  {clause}\n{listed}\nAnswer with the corrected clause only."
     return {"role": "user", "content": text}
 
 

@@ -25,7 +25,7 @@ from collections.abc import Callable, Sequence
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from ..errors import Diagnostic, RuleFileError
+from ..errors import Diagnostic, ForbiddenConstructError, RuleFileError
 from ..records import RuleSet, Transition
 from . import prompts
 from .answers import extract_clauses, extract_rule_lines
@@ -107,15 +107,16 @@ class _Translator:
         self.repair_requests = 0
         self.gated = 0
 
-    def _accept(self, clause: str, gloss: str, attempts: int) -> tuple[list[Candidate], list[str]]:
+    def _accept(self, clause: str, gloss: str, attempts: int) -> tuple[list[Candidate], list[str], bool]:
+        """The candidates of one clause, the gate's problems with it, and whether it was hostile."""
         self.gated += 1
         try:
             ruleset = self.gate(clause, f"llm-clause-{self.gated}")
         except RuleFileError as exc:
-            return [], _problem_lines(exc)
+            return [], _problem_lines(exc), isinstance(exc, ForbiddenConstructError)
         rules = [r for r in ruleset.rules if r.kind in _CANDIDATE_KINDS]
         if not rules:
-            return [], ["a rule must name itself in a fails(r_name, T) or effect(r_name, T, E) head; no helper predicates"]
+            return [], ["a rule must name itself in a fails(r_name, T) or effect(r_name, T, E) head; no helper predicates"], False
         accepted = []
         for rule in rules:
             rule_id, text = rule.id, rule.clause
@@ -126,35 +127,43 @@ class _Translator:
                 continue
             self.taken[rule_id] = text
             accepted.append(Candidate(rule_id=rule_id, kind=rule.kind, clause=text, gloss=gloss, attempts=attempts))
-        return accepted, []
+        return accepted, [], False
+
+    def _judge(self, text: str, gloss: str, attempt: int) -> tuple[list[Candidate], str, list[str]]:
+        """The answer's accepted candidates, and the clause to send back with its problems."""
+        clauses = extract_clauses(text)
+        if not clauses:
+            shown = " ".join(text.split())[:200] or "(empty answer)"
+            return [], shown, ["no ASP clause found; answer with one clause in the vocabulary, like the examples"]
+        accepted: list[Candidate] = []
+        shown, problems, hostile = "", [], False
+        for clause in clauses:
+            found, issues, forbidden = self._accept(clause, gloss, attempt)
+            accepted.extend(found)
+            if issues and (not problems or (forbidden and not hostile)):
+                shown, problems = clause, issues
+            hostile = hostile or forbidden
+        if hostile:
+            # An answer that tries to run code or read files is refused whole.
+            for candidate in accepted:
+                self.taken.pop(candidate.rule_id, None)
+            accepted = []
+        return accepted, shown, problems if not accepted else []
 
     def translate(self, gloss: str, context: Sequence[Transition]) -> tuple[list[Candidate], Rejection | None, int]:
+        """Translate, then repair with the gate's messages while attempts remain."""
         messages = prompts.translate_messages(gloss, context)
-        problems: list[str] = []
-        text = ""
-        for attempt in range(1, self.options.repair_attempts + 2):
+        last_attempt = self.options.repair_attempts + 1
+        for attempt in range(1, last_attempt + 1):
             version = prompts.TRANSLATE_VERSION if attempt == 1 else prompts.REPAIR_VERSION
             text = self.client.complete(messages, prompt_version=version, purpose="rule translation").text
-            clauses = extract_clauses(text)
-            if not clauses:
-                shown, problems = " ".join(text.split())[:200] or "(empty answer)", [
-                    "no ASP clause found; write one clause such as fails(r_name, T) :- occurs(T, ACTION), CONDITIONS."
-                ]
-            else:
-                accepted: list[Candidate] = []
-                shown, problems = "", []
-                for clause in clauses:
-                    found, issues = self._accept(clause, gloss, attempt)
-                    accepted.extend(found)
-                    if issues and not problems:
-                        shown, problems = clause, issues
-                if accepted or not problems:
-                    return accepted, None, attempt
-            if attempt > self.options.repair_attempts:
-                break
-            self.repair_requests += 1
-            messages = [*messages, {"role": "assistant", "content": text}, prompts.repair_message(shown, problems)]
-        return [], Rejection(gloss=gloss, answer=text, problems=tuple(problems)), self.options.repair_attempts + 1
+            accepted, shown, problems = self._judge(text, gloss, attempt)
+            if not problems:
+                return accepted, None, attempt
+            if attempt < last_attempt:
+                self.repair_requests += 1
+                messages = [*messages, {"role": "assistant", "content": text}, prompts.repair_message(shown, problems)]
+        return [], Rejection(gloss=gloss, answer=text, problems=tuple(problems)), last_attempt
 
 
 def propose(
@@ -181,7 +190,9 @@ def propose(
         prompt_version=prompts.INDUCE_VERSION,
         purpose="rule induction",
     )
-    rules = extract_rule_lines(induced.text, options.max_rules)
+    # Small models echo the transitions they were shown; an echo is not a rule.
+    rules = [r for r in extract_rule_lines(induced.text, options.max_rules * 2) if not r.lower().startswith(("state:", "action:"))]
+    rules = rules[: options.max_rules]
     if not rules:
         log.warning("LLM %s: no rule in the induction answer %r", config.model, induced.text[:200])
     taken = {m: "" for m in _RULE_IDS.findall(current_rules_text)}

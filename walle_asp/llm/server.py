@@ -16,6 +16,7 @@ from __future__ import annotations
 import importlib.metadata
 import importlib.util
 import logging
+import os
 import socket
 import subprocess
 import sys
@@ -112,8 +113,10 @@ class LocalModelServer:
             "--model_alias", self.alias,
             "--n_ctx", str(self.context_size),
         ]
-        if self.threads:
-            command += ["--n_threads", str(self.threads)]
+        # One core stays free: llama.cpp's OpenMP threads spin, and on an oversubscribed machine
+        # two threads ran prompts four times slower than one (measured on 2 cores).
+        threads = self.threads or max(1, (os.cpu_count() or 2) - 1)
+        command += ["--n_threads", str(threads), "--n_threads_batch", str(threads)]
         return command
 
     def _log_tail(self, limit: int = 1500) -> str:
