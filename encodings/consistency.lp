@@ -6,8 +6,9 @@
 %          rules that never fire are counted too; fails(R,T), effect(R,T,E), may(R,T,E) from rule files.
 % Defines: weight(T,O,W); predicted(T,ok|fail); support(R,T) (a failure rule fires on a failed
 %          transition); contradicts(R,T) (it fires on a successful one); for effect rules
-%          effect_support(R,T,E) (the effect was observed) and effect_contradicts(R,T,E) (T
-%          succeeded without it).
+%          effect_support(R,T,E) (the effect was observed: gained/lost as counted, becomes(F)
+%          when F holds after the action, stops(F) when it does not) and effect_contradicts(R,T,E)
+%          (T succeeded without it).
 % Shows:   stat(R,Fires,Support,Contradicts) per rule, predicted_fail(T), confusion(TP,FP,TN,FN)
 %          (failure is the positive class), example(R,T) (a situation R contradicts).
 %
@@ -38,8 +39,8 @@ stat(R, F, S, C) :- rule(R),
 
 observed_effect(T, gained(I, N)) :- gained(T, I, N).
 observed_effect(T, lost(I, N)) :- lost(T, I, N).
-observed_effect(T, becomes(F)) :- becomes(T, F).
-observed_effect(T, stops(F)) :- stops(T, F).
+observed_effect(T, becomes(F)) :- effect(_, T, becomes(F)), after(T, F).
+observed_effect(T, stops(F)) :- effect(_, T, stops(F)), observed(T), not after(T, F).
 
 effect_support(R, T, E) :- effect(R, T, E), observed_effect(T, E).
 effect_contradicts(R, T, E) :- effect(R, T, E), weight(T, ok, _), not observed_effect(T, E).

@@ -149,41 +149,17 @@ fails(r_cs_sleep_rested,T) :- occurs(T,sleep), count(T,energy,N), N >= 9.
 % r_cs_collect_coal_gives_coal: collecting coal gives 1 coal
 effect(r_cs_collect_coal_gives_coal,T,gained(coal,1)) :- occurs(T,collect(coal)), count(T,coal,N), N < 9, not failed(T).
 
-% r_cs_collect_coal_leaves_path: collecting coal leaves path in front
-effect(r_cs_collect_coal_leaves_path,T,becomes(facing(path))) :- occurs(T,collect(coal)), not failed(T).
-
 % r_cs_collect_diamond_gives_diamond: collecting diamond gives 1 diamond
 effect(r_cs_collect_diamond_gives_diamond,T,gained(diamond,1)) :- occurs(T,collect(diamond)), count(T,diamond,N), N < 9, not failed(T).
-
-% r_cs_collect_diamond_leaves_path: collecting diamond leaves path in front
-effect(r_cs_collect_diamond_leaves_path,T,becomes(facing(path))) :- occurs(T,collect(diamond)), not failed(T).
 
 % r_cs_collect_iron_gives_iron: collecting iron gives 1 iron
 effect(r_cs_collect_iron_gives_iron,T,gained(iron,1)) :- occurs(T,collect(iron)), count(T,iron,N), N < 9, not failed(T).
 
-% r_cs_collect_iron_leaves_path: collecting iron leaves path in front
-effect(r_cs_collect_iron_leaves_path,T,becomes(facing(path))) :- occurs(T,collect(iron)), not failed(T).
-
 % r_cs_collect_stone_gives_stone: collecting stone gives 1 stone
 effect(r_cs_collect_stone_gives_stone,T,gained(stone,1)) :- occurs(T,collect(stone)), count(T,stone,N), N < 9, not failed(T).
 
-% r_cs_collect_stone_leaves_path: collecting stone leaves path in front
-effect(r_cs_collect_stone_leaves_path,T,becomes(facing(path))) :- occurs(T,collect(stone)), not failed(T).
-
 % r_cs_collect_tree_gives_wood: collecting tree gives 1 wood
 effect(r_cs_collect_tree_gives_wood,T,gained(wood,1)) :- occurs(T,collect(tree)), count(T,wood,N), N < 9, not failed(T).
-
-% r_cs_collect_tree_leaves_grass: collecting tree leaves grass in front
-effect(r_cs_collect_tree_leaves_grass,T,becomes(facing(grass))) :- occurs(T,collect(tree)), not failed(T).
-
-% r_cs_collect_water_gives_drink: collecting water gives 1 drink
-effect(r_cs_collect_water_gives_drink,T,gained(drink,1)) :- occurs(T,collect(water)), count(T,drink,N), N < 9, not failed(T).
-
-% r_cs_drink_water_gives_drink: drinking water gives 1 drink
-effect(r_cs_drink_water_gives_drink,T,gained(drink,1)) :- occurs(T,drink(water)), count(T,drink,N), N < 9, not failed(T).
-
-% r_cs_eat_cow_gives_food: eating a cow gives 6 food
-effect(r_cs_eat_cow_gives_food,T,gained(food,6)) :- occurs(T,eat(cow)), count(T,food,N), N < 4, not failed(T).
 
 % r_cs_make_iron_pickaxe_gives: making a iron_pickaxe gives 1 iron_pickaxe
 effect(r_cs_make_iron_pickaxe_gives,T,gained(iron_pickaxe,1)) :- occurs(T,make(iron_pickaxe)), count(T,iron_pickaxe,N), N < 9, not failed(T).
@@ -251,5 +227,29 @@ effect(r_cs_place_stone_uses_stone,T,lost(stone,1)) :- occurs(T,place(stone)), n
 % r_cs_place_table_uses_wood: placing a table uses 2 wood
 effect(r_cs_place_table_uses_wood,T,lost(wood,2)) :- occurs(T,place(table)), not failed(T).
 
+% r_cs_collect_coal_leaves_path: collecting coal leaves path in front (unless a creature steps in)
+may(r_cs_collect_coal_leaves_path,T,becomes(facing(path))) :- occurs(T,collect(coal)), not failed(T).
+
+% r_cs_collect_diamond_leaves_path: collecting diamond leaves path in front (unless a creature steps in)
+may(r_cs_collect_diamond_leaves_path,T,becomes(facing(path))) :- occurs(T,collect(diamond)), not failed(T).
+
 % r_cs_collect_grass_may_give_sapling: collecting grass sometimes gives 1 sapling (p 0.1)
 may(r_cs_collect_grass_may_give_sapling,T,gained(sapling,1)) :- occurs(T,collect(grass)), not failed(T).
+
+% r_cs_collect_iron_leaves_path: collecting iron leaves path in front (unless a creature steps in)
+may(r_cs_collect_iron_leaves_path,T,becomes(facing(path))) :- occurs(T,collect(iron)), not failed(T).
+
+% r_cs_collect_stone_leaves_path: collecting stone leaves path in front (unless a creature steps in)
+may(r_cs_collect_stone_leaves_path,T,becomes(facing(path))) :- occurs(T,collect(stone)), not failed(T).
+
+% r_cs_collect_tree_leaves_grass: collecting tree leaves grass in front (unless a creature steps in)
+may(r_cs_collect_tree_leaves_grass,T,becomes(facing(grass))) :- occurs(T,collect(tree)), not failed(T).
+
+% r_cs_collect_water_gives_drink: collecting water gives drink
+may(r_cs_collect_water_gives_drink,T,gained(drink,1)) :- occurs(T,collect(water)), not failed(T).
+
+% r_cs_drink_water_gives_drink: drinking water gives drink
+may(r_cs_drink_water_gives_drink,T,gained(drink,1)) :- occurs(T,drink(water)), not failed(T).
+
+% r_cs_eat_cow_gives_food: eating a cow gives food
+may(r_cs_eat_cow_gives_food,T,gained(food,6)) :- occurs(T,eat(cow)), not failed(T).

@@ -1,0 +1,288 @@
+"""World alignment: the loop that turns observed transitions into an aligned rule set.
+
+Each iteration, as in WALL-E:
+
+1. gather real transitions (a new batch joins the buffer);
+2. predict them with the current model (clingo, ``consistency``) and log the cover rate on the new
+   batch before learning from it: that is what the model learnt so far is worth on unseen data;
+3. keep the prior's rules that no transition contradicts;
+4. the mispredicted set: failures the surviving rules predict to succeed;
+5. propose candidates for the actions involved (the symbolic inducer; an LLM through litellm);
+6. gate every candidate, check each against every transition (clingo), select the fewest that
+   cover the most mispredictions under the budget (clingo optimisation, proven when it can be);
+7. new model = surviving prior rules + selected failure rules + consistent effect rules.
+
+The loop never reads a world's ground truth: it sees transitions and the prior, nothing else.
+"""
+
+from __future__ import annotations
+
+import logging
+import re
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+
+from pydantic import BaseModel, ConfigDict
+
+from .consistency import check, fire_table
+from .errors import RuleFileError
+from .induce.effects import effect_candidates
+from .induce.failures import Candidate as Proposal
+from .induce.failures import failure_candidates
+from .induce.literals import ModeBias
+from .records import CheckReport, Provenance, Rule, RuleFileHeader, RuleSet, Transition
+from .rulefile import format_ruleset, gate_text, sort_rules
+from .selection import Candidate, SelectionProblem, select
+
+log = logging.getLogger(__name__)
+
+Proposer = Callable[[Sequence[Transition], Sequence[Transition], str], list[Proposal]]
+"""An extra proposer: (mispredicted, correctly predicted, current rules text) -> proposals."""
+
+
+class IterationLog(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    iteration: int
+    new_transitions: int
+    buffer: int
+    prior_mispredicted_new: int
+    cover_rate_new: float | None
+    accuracy_new: float | None
+    accuracy_buffer: float | None
+    cover_rate_buffer: float | None
+    mispredicted_buffer: int
+    candidates: int
+    valid_candidates: int
+    selected: int
+    covered: int
+    optimal: bool
+    rules_kept: int
+    prior_rules_kept: int
+    effect_rules: int
+    seconds: float
+    llm_tokens: int = 0
+    llm_proposals: int = 0
+    llm_valid: int = 0
+
+
+@dataclass
+class AlignConfig:
+    budget: int | None = None
+    min_precision: float = 1.0
+    bias: ModeBias = field(default_factory=ModeBias)
+    select_timeout: float = 20.0
+    patience: int | None = None
+    learn_effects: bool = True
+    proposers: Sequence[tuple[str, Proposer]] = ()
+
+
+@dataclass
+class AlignmentResult:
+    ruleset: RuleSet
+    iterations: list[IterationLog]
+    buffer: list[Transition]
+
+
+def cover_rate(prior_report: CheckReport, model_report: CheckReport, transitions: Sequence[Transition]) -> tuple[float | None, int]:
+    """Of the deterministic transitions the prior mispredicts, the share the model predicts right."""
+    deterministic = {t.id for t in transitions if not t.stochastic}
+    prior_wrong = set(prior_report.mispredicted) & deterministic
+    if not prior_wrong:
+        return None, 0
+    still_wrong = prior_wrong & set(model_report.mispredicted)
+    return 1 - len(still_wrong) / len(prior_wrong), len(prior_wrong)
+
+
+def _surviving(prior: RuleSet, report: CheckReport) -> list[Rule]:
+    bad = {r.id for r in report.rules if r.contradicts}
+    return [r for r in prior.rules if r.id not in bad]
+
+
+_EFFECT_KEY = re.compile(r"^(?:effect|may)\(r_[a-z0-9_]+,T,(?P<effect>.+)\) :- occurs\(T,(?P<action>[^)]*\)?)\)")
+
+
+def _effect_key(rule: Rule) -> tuple[str, str] | None:
+    match = _EFFECT_KEY.match(rule.clause)
+    return (match["action"], match["effect"]) if match else None
+
+
+def _with_stats(rules: Iterable[Rule], report: CheckReport, covers: dict[str, int] | None = None) -> list[Rule]:
+    stats = {r.id: r for r in report.rules}
+    out = []
+    for rule in rules:
+        s = stats.get(rule.id)
+        if s is None:
+            out.append(rule)
+            continue
+        p = rule.provenance.model_copy(update={"support": s.support, "contradicts": s.contradicts, "covers": (covers or {}).get(rule.id, rule.provenance.covers)})
+        out.append(rule.model_copy(update={"provenance": p}))
+    return out
+
+
+class Aligner:
+    """Runs iterations over batches of transitions, keeping the buffer and the model between them."""
+
+    def __init__(self, prior: RuleSet, config: AlignConfig | None = None, header: RuleFileHeader | None = None):
+        self.prior = prior
+        self.config = config or AlignConfig()
+        self.header = header or RuleFileHeader(learner="walle-asp symbolic")
+        self.buffer: list[Transition] = []
+        self.model = RuleSet(header=self.header, rules=prior.rules)
+        self.iterations: list[IterationLog] = []
+
+    def _ruleset(self, rules: Iterable[Rule]) -> RuleSet:
+        return RuleSet(header=self.header, rules=tuple(sort_rules(rules)))
+
+    def step(self, batch: Sequence[Transition]) -> IterationLog:
+        start = time.perf_counter()
+        cfg = self.config
+        batch = list(batch)
+        # 2. the current model on the new batch, before learning from it
+        prior_new = check([self.prior], batch, explain=False) if batch else None
+        model_new = check([self.model], batch, explain=False) if batch else None
+        cover_new, prior_wrong_new = cover_rate(prior_new, model_new, batch) if batch else (None, 0)
+        self.buffer.extend(batch)
+        buffer = self.buffer
+
+        # 3. prior rules no transition contradicts
+        prior_report = check([self.prior], buffer, explain=False)
+        survivors = _surviving(self.prior, prior_report)
+        survivor_set = RuleSet(header=self.header, rules=tuple(survivors))
+        base = fire_table(survivor_set, buffer)
+
+        # 4. failures the survivors do not predict
+        failed = frozenset(t.id for t in buffer if not t.success)
+        succeeded = frozenset(t.id for t in buffer if t.success)
+        deterministic_failures = frozenset(t.id for t in buffer if not t.success and not t.stochastic)
+        mispredicted = deterministic_failures - base.predicted_fail
+        by_id = {t.id: t for t in buffer}
+        actions = sorted({by_id[t].action for t in mispredicted})
+
+        # 5. proposals
+        proposals = failure_candidates(buffer, cfg.bias, actions=actions, min_precision=cfg.min_precision) if actions else []
+        llm_counts = {"tokens": 0, "proposals": 0, "valid": 0}
+        if mispredicted and cfg.proposers:
+            wrong = [by_id[t] for t in sorted(mispredicted)]
+            right = [t for t in buffer if t.id not in mispredicted][:40]
+            for name, proposer in cfg.proposers:
+                extra = proposer(wrong, right, format_ruleset(survivor_set))
+                llm_counts["proposals"] += len(extra)
+                proposals.extend(extra)
+                stats = getattr(proposer, "last_stats", None)
+                if stats:
+                    llm_counts["tokens"] += stats.get("tokens", 0)
+        proposals = _dedupe(proposals)
+
+        # 6. gate, check, select
+        valid = _gate(proposals)
+        llm_counts["valid"] = sum(1 for p in valid if (p.rule.provenance.learner or "").startswith("llm"))
+        selected_rules: list[Rule] = []
+        covers: dict[str, int] = {}
+        result = None
+        if valid and mispredicted:
+            table = fire_table(RuleSet(rules=tuple(p.rule for p in valid)), buffer)
+            sizes = {p.rule.id: p.size for p in valid}
+            problem = SelectionProblem(
+                candidates=tuple(Candidate(rid, fires, sizes[rid]) for rid, fires in sorted(table.fires.items()) if fires),
+                failed=failed,
+                succeeded=succeeded,
+                mispredicted=mispredicted,
+            )
+            result = select(problem, cfg.budget, cfg.min_precision, timeout=cfg.select_timeout)
+            chosen = set(result.selected)
+            selected_rules = [p.rule for p in valid if p.rule.id in chosen]
+            covers = {rid: len(table.fires[rid] & mispredicted) for rid in chosen}
+
+        # effects: learned where the surviving prior says nothing about that action and effect
+        effect_rules: list[Rule] = []
+        if cfg.learn_effects:
+            known = {k for r in survivors if (k := _effect_key(r))}
+            fresh = [p.rule for p in effect_candidates(buffer, cfg.bias) if _effect_key(p.rule) not in known]
+            fresh = [p.rule for p in _gate([Proposal(r, 0, 0) for r in fresh])]
+            if fresh:
+                report = check([self._ruleset(survivors + selected_rules), RuleSet(rules=tuple(fresh))], buffer, explain=False)
+                bad = {r.id for r in report.rules if r.contradicts}
+                effect_rules = [r for r in fresh if r.id not in bad]
+
+        # 7. the new model
+        rules = survivors + selected_rules + effect_rules
+        final_report = check([self._ruleset(rules)], buffer, explain=False)
+        self.model = self._ruleset(_with_stats(rules, final_report, covers))
+        cover_buffer, _ = cover_rate(prior_report, final_report, buffer)
+        entry = IterationLog(
+            iteration=len(self.iterations) + 1,
+            new_transitions=len(batch),
+            buffer=len(buffer),
+            prior_mispredicted_new=prior_wrong_new,
+            cover_rate_new=cover_new,
+            accuracy_new=model_new.accuracy if model_new else None,
+            accuracy_buffer=final_report.accuracy,
+            cover_rate_buffer=cover_buffer,
+            mispredicted_buffer=len(mispredicted),
+            candidates=len(proposals),
+            valid_candidates=len(valid),
+            selected=len(selected_rules),
+            covered=result.covered if result else 0,
+            optimal=result.optimal if result else True,
+            rules_kept=sum(1 for r in rules if r.kind != "aux"),
+            prior_rules_kept=sum(1 for r in survivors if r.kind != "aux"),
+            effect_rules=len(effect_rules),
+            seconds=round(time.perf_counter() - start, 3),
+            llm_tokens=llm_counts["tokens"],
+            llm_proposals=llm_counts["proposals"],
+            llm_valid=llm_counts["valid"],
+        )
+        self.iterations.append(entry)
+        log.info("iteration %d: %s", entry.iteration, entry.model_dump())
+        return entry
+
+    def should_stop(self) -> bool:
+        patience = self.config.patience
+        if not patience or len(self.iterations) <= patience:
+            return False
+        recent = [i.cover_rate_new for i in self.iterations[-patience - 1 :]]
+        if any(r is None for r in recent):
+            return False
+        return max(recent[1:]) <= recent[0]
+
+    def result(self) -> AlignmentResult:
+        return AlignmentResult(self.model, list(self.iterations), list(self.buffer))
+
+
+def _dedupe(proposals: Iterable[Proposal]) -> list[Proposal]:
+    seen: dict[str, Proposal] = {}
+    for p in proposals:
+        seen.setdefault(p.rule.id, p)
+    return list(seen.values())
+
+
+def _gate(proposals: Sequence[Proposal]) -> list[Proposal]:
+    """The gate for every proposal: invalid ones are dropped (each one alone, with its message logged)."""
+    if not proposals:
+        return []
+    try:
+        gate_text("\n".join(p.rule.clause for p in proposals) + "\n", "<candidates>")
+        return list(proposals)
+    except RuleFileError:
+        pass
+    kept = []
+    for p in proposals:
+        try:
+            gate_text(p.rule.clause + "\n", f"<candidate {p.rule.id}>")
+            kept.append(p)
+        except RuleFileError as exc:
+            log.info("candidate %s rejected by the gate: %s", p.rule.id, exc)
+    return kept
+
+
+def align(batches: Iterable[Sequence[Transition]], prior: RuleSet, config: AlignConfig | None = None, header: RuleFileHeader | None = None, on_iteration: Callable[[IterationLog], None] | None = None) -> AlignmentResult:
+    aligner = Aligner(prior, config, header)
+    for batch in batches:
+        entry = aligner.step(batch)
+        if on_iteration:
+            on_iteration(entry)
+        if aligner.should_stop():
+            break
+    return aligner.result()

@@ -1,0 +1,169 @@
+"""Effect rules: what a successful action gains, loses, starts and ends.
+
+For each ground action, over its successful transitions that are not stochastic:
+
+* an inventory change (``gained(I,N)``, ``lost(I,N)``) seen after every one of them is an effect
+  rule; seen after only some, it gets a guard when a count of the same item separates exactly the
+  transitions that show it (an inventory at its cap gains nothing: ``count(T,wood,N), N < 9``);
+* a fluent the action makes true (``becomes(F)``: F holds after at least 90% of the successes
+  and changed in at least three) or false (``stops(F)``, likewise, and held before at least half
+  of them, so that what navigation happens to leave behind is not taken for an effect) is a
+  chance rule ``may(...)``: a creature stepping in front can always undo it; fluents of the scene graph and of the surroundings (``known``, ``reachable``,
+  ``sees``, ``night`` by default) are not effects of the action;
+* a quantity that also drifts on its own (it changes after a good share of every action's
+  transitions: vitals that time wears down) only gets chance rules ``may(...)``, as does an
+  inventory change no guard explains but seen far more often after this action than after others;
+  their gloss gives the observed frequency.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from collections import Counter, defaultdict
+from collections.abc import Sequence
+
+from ..records import Provenance, Rule, Transition
+from .failures import Candidate, _slug
+from .literals import Literal, ModeBias, StateView, fluent_name, view_of
+
+MIN_OBSERVED = 2
+MIN_FLUENT_SUPPORT = 3
+MIN_CHANCE = 0.05
+DRIFT = 0.05
+NOT_EFFECTS = ("known", "reachable", "sees", "night")
+
+
+def inventory_changes(before: StateView, after: StateView) -> set[str]:
+    out = set()
+    for item in set(before.counts) | set(after.counts):
+        d = after.counts.get(item, 0) - before.counts.get(item, 0)
+        if d > 0:
+            out.add(f"gained({item},{d})")
+        elif d < 0:
+            out.add(f"lost({item},{-d})")
+    return out
+
+
+def _item(effect: str) -> str:
+    return effect.split("(", 1)[1].rsplit(",", 1)[0]
+
+
+def _effect_slug(effect: str) -> str:
+    kind, _, rest = effect.partition("(")
+    verb = {"gained": "gains", "lost": "loses", "becomes": "makes", "stops": "ends"}[kind]
+    return f"{verb}_{_slug(rest)}"
+
+
+def _words(effect: str) -> str:
+    kind, _, rest = effect.partition("(")
+    rest = rest[:-1]
+    if kind in ("gained", "lost"):
+        item, _, n = rest.rpartition(",")
+        return f"{'gains' if kind == 'gained' else 'uses'} {n} {item}"
+    return f"{'makes' if kind == 'becomes' else 'ends'} {rest}"
+
+
+def _drifting(rows_by_action: dict[str, list[tuple[StateView, StateView]]], passive: Sequence[str]) -> set[str]:
+    """Items that change while the player does nothing that should change them."""
+    out = set()
+    for action, rows in rows_by_action.items():
+        if action.split("(", 1)[0] in passive:
+            for before, after in rows:
+                out.update(_item(e) for e in inventory_changes(before, after))
+    return out
+
+
+def effect_candidates(transitions: Sequence[Transition], bias: ModeBias = ModeBias(), *, learner: str = "symbolic") -> list[Candidate]:
+    rows_by_action: dict[str, list[tuple[StateView, StateView]]] = defaultdict(list)
+    for t in transitions:
+        if t.success and t.after and (not t.stochastic or t.action_name in bias.passive_actions):
+            after = view_of(Transition(id=t.id, before=t.after, action=t.action, success=True))
+            rows_by_action[t.action].append((view_of(t), after))
+    drifting = _drifting(rows_by_action, bias.passive_actions)
+    background: Counter = Counter()
+    total = 0
+    for rows in rows_by_action.values():
+        total += len(rows)
+        for before, after in rows:
+            background.update(inventory_changes(before, after))
+    passive_rows = [r for a, rows in rows_by_action.items() if a.split("(", 1)[0] in bias.passive_actions for r in rows]
+    passive_counts = Counter(e for b, a in passive_rows for e in inventory_changes(b, a))
+    passive_rate = {e: n / len(passive_rows) for e, n in passive_counts.items()} if passive_rows else {}
+    out: list[Candidate] = []
+    for action in sorted(rows_by_action):
+        rows = rows_by_action[action]
+        if len(rows) < MIN_OBSERVED:
+            continue
+        out.extend(_inventory_effects(action, rows, drifting, background, total, passive_rate, learner))
+        out.extend(_fluent_effects(action, rows, bias, learner))
+    return out
+
+
+def _inventory_effects(action, rows, drifting, background, total, passive_rate, learner) -> list[Candidate]:
+    out = []
+    changes = [inventory_changes(b, a) for b, a in rows]
+    counts = Counter(e for c in changes for e in c)
+    for effect, seen in sorted(counts.items()):
+        if seen < MIN_OBSERVED:
+            continue
+        item = _item(effect)
+        base = f"r_{_slug(action)}_{_effect_slug(effect)}"
+        if item not in drifting:
+            if seen == len(rows):
+                out.append(_candidate(base, action, effect, (), seen, learner, "effect"))
+                continue
+            guard = _count_guard([b for b, _ in rows], [effect in c for c in changes], item)
+            if guard is not None:
+                out.append(_candidate(f"{base}_if_{_slug(guard.slug())}", action, effect, (guard,), seen, learner, "effect"))
+                continue
+        freq = seen / len(rows)
+        elsewhere = (background[effect] - seen) / max(1, total - len(rows))
+        if item in drifting:
+            elsewhere = max(elsewhere, passive_rate.get(effect, 0.0))
+        if freq >= MIN_CHANCE and freq >= 3 * elsewhere and (item not in drifting or seen >= 3):
+            out.append(_candidate(f"r_{_slug(action)}_may_{_effect_slug(effect)}", action, effect, (), seen, learner, "may", freq))
+    return out
+
+
+def _fluent_effects(action, rows, bias: ModeBias, learner) -> list[Candidate]:
+    """Fluents the action makes true or false, as chance rules: a creature stepping in front or
+    a neighbour changing can always undo them, so they are never claimed as certain."""
+    out = []
+    if len(rows) < MIN_FLUENT_SUPPORT:
+        return out
+    names = lambda f: bias.allows_fluent(fluent_name(f)) and fluent_name(f) not in NOT_EFFECTS  # noqa: E731
+    n = len(rows)
+    made = Counter(f for b, a in rows for f in a.fluents - b.fluents)
+    ended = Counter(f for b, a in rows for f in b.fluents - a.fluents)
+    for f, changed in sorted(made.items()):
+        holds_after = sum(1 for _, a in rows if f in a.fluents)
+        if names(f) and changed >= MIN_FLUENT_SUPPORT and holds_after >= 0.9 * n:
+            out.append(_candidate(f"r_{_slug(action)}_may_make_{_slug(f)}", action, f"becomes({f})", (), holds_after, learner, "may", holds_after / n))
+    for f, changed in sorted(ended.items()):
+        gone_after = sum(1 for _, a in rows if f not in a.fluents)
+        if names(f) and changed >= MIN_FLUENT_SUPPORT and 2 * changed >= n and gone_after >= 0.9 * n:
+            out.append(_candidate(f"r_{_slug(action)}_may_end_{_slug(f)}", action, f"stops({f})", (), gone_after, learner, "may", gone_after / n))
+    return out
+
+
+def _count_guard(views: Sequence[StateView], shows: Sequence[bool], item: str) -> Literal | None:
+    """The widest ``count(T,item,N), N < k`` (or ``N >= k``) true exactly where the effect shows."""
+    shown = [v.counts.get(item, 0) for v, s in zip(views, shows) if s]
+    hidden = [v.counts.get(item, 0) for v, s in zip(views, shows) if not s]
+    if max(shown) < min(hidden):
+        return Literal("lacks", item, min(hidden))
+    if min(shown) > max(hidden):
+        return Literal("holds_at_least", item, min(shown))
+    return None
+
+
+def _candidate(rid: str, action: str, effect: str, guard: tuple[Literal, ...], seen: int, learner: str, kind: str, freq: float | None = None) -> Candidate:
+    if len(rid) > 72:
+        rid = rid[:60].rstrip("_") + "_" + hashlib.sha1(rid.encode()).hexdigest()[:8]
+    body = [f"occurs(T,{action})"] + [g.asp("N") for g in guard] + ["not failed(T)"]
+    head = "effect" if kind == "effect" else "may"
+    gloss = f"{action} {_words(effect)}" + (f" when it holds {guard[0].words()}" if guard else "")
+    if freq is not None:
+        gloss += f" (observed after {freq:.0%} of successes)"
+    rule = Rule(id=rid, kind=kind, clause=f"{head}({rid},T,{effect}) :- {', '.join(body)}.", gloss=gloss, provenance=Provenance(learner=learner, support=seen))
+    return Candidate(rule, len(guard), seen)

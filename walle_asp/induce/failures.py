@@ -1,0 +1,195 @@
+"""Failure rules from a mode bias: enumerate bodies for the actions that failed, keep the consistent.
+
+For each ground action with failures that are not marked stochastic, every literal of the mode
+bias that is true in at least one of them is a building block. A body (up to ``max_literals``
+literals, conjunctions only of literals that are not already consistent alone) is kept when it is
+true in at least ``min_support`` failures and its precision on this action's transitions (failures
+it is true in over all transitions it is true in) is at least ``min_precision``. An action that
+never succeeded gets the empty body too: the data cannot tell its cause, and the most general
+rule is the one later evidence will refute. Literals with the same coverage are merged into one:
+for ``lacks`` the amount every success of the action used up when that is among them (a table
+that costs two diamonds needs two), else the most conservative (the smallest ``k`` of a ``lacks``,
+the largest of a ``holds_at_least``), so that a rule claims as little unseen ground as the data
+allows.
+
+This is a proposer: clingo then checks every candidate against every transition (the consistency
+encoding) and the selection encoding chooses among them.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+from collections import defaultdict
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+from ..records import Provenance, Rule, Transition
+from .literals import Literal, ModeBias, StateView, candidate_literals, view_of
+
+
+@dataclass(frozen=True)
+class Candidate:
+    rule: Rule
+    size: int
+    support: int
+
+
+def _slug(text: str) -> str:
+    return re.sub(r"_+", "_", re.sub(r"[^a-z0-9_]", "_", text.lower())).strip("_")
+
+
+def rule_id(action: str, literals: Sequence[Literal], lifted: bool) -> str:
+    """A readable id derived from the rule's content; long ones end in a content hash."""
+    argument = _argument(action) if lifted else None
+    head = _slug(action if not lifted else action.split("(", 1)[0] + "_x")
+
+    def part(lit: Literal) -> str:
+        slug = _slug(lit.slug())
+        return re.sub(rf"(?<![a-z0-9]){re.escape(argument)}(?![a-z0-9])", "x", slug) if argument else slug
+
+    parts = [head] + [part(lit) for lit in literals]
+    rid = "r_" + "_".join(parts) if literals else f"r_{head}_always"
+    if len(rid) > 72:
+        digest = hashlib.sha1(rid.encode()).hexdigest()[:8]
+        rid = rid[:60].rstrip("_") + "_" + digest
+    return rid
+
+
+def _argument(action: str) -> str | None:
+    match = re.fullmatch(r"[a-z_][A-Za-z0-9_']*\(([a-z_][A-Za-z0-9_']*)\)", action)
+    return match.group(1) if match else None
+
+
+def clause_for(rid: str, action: str, literals: Sequence[Literal], lift: str | None = None) -> str:
+    occurs = f"occurs(T,{action})" if lift is None else f"occurs(T,{action.split('(', 1)[0]}(X))"
+    body = [occurs] + [lit.asp(f"N{i}" if len(literals) > 1 else "N", lift) for i, lit in enumerate(literals)]
+    return f"fails({rid},T) :- {', '.join(body)}."
+
+
+def _gloss(action: str, literals: Sequence[Literal], lift: str | None) -> str:
+    if not literals:
+        return f"{action} always fails"
+    shown = action if lift is None else action.split("(", 1)[0] + "(X)"
+    words = [lit.words() if lift is None else lit.words().replace(lift, "X") for lit in literals]
+    return f"{shown} fails with {' and '.join(words)}"
+
+
+def _bits(views: Sequence[StateView], lit: Literal, idx: Sequence[int]) -> int:
+    bits = 0
+    for pos, i in enumerate(idx):
+        if lit.true_in(views[i]):
+            bits |= 1 << pos
+    return bits
+
+
+def _merge_equal(literals: list[Literal], cover: dict[Literal, tuple[int, int]], consumed: dict[str, int]) -> list[Literal]:
+    """One literal per coverage: the amount the action is seen to consume, else the most conservative."""
+    best: dict[tuple[int, int], Literal] = {}
+
+    def better(a: Literal, b: Literal) -> bool:
+        if a.family == b.family == "lacks" and a.subject == b.subject:
+            uses = consumed.get(a.subject)
+            if uses in (a.k, b.k) and a.k != b.k:
+                return a.k == uses
+            return a.k < b.k
+        if a.family == b.family == "holds_at_least" and a.subject == b.subject:
+            return a.k > b.k
+        return a.sort_key < b.sort_key
+
+    for lit in literals:
+        key = cover[lit]
+        if key not in best or better(lit, best[key]):
+            best[key] = lit
+    return sorted(best.values(), key=lambda lit: lit.sort_key)
+
+
+def _consumed(views: Sequence[StateView], transitions: Sequence[Transition], idx: Sequence[int]) -> dict[str, int]:
+    """Items every success of the action used up in the same amount: a success needs at least that."""
+    amounts: dict[str, set[int]] = {}
+    successes = [i for i in idx if transitions[i].success and not transitions[i].stochastic and transitions[i].after]
+    if not successes:
+        return {}
+    for n, i in enumerate(successes):
+        after = view_of(Transition(id="after", before=transitions[i].after, action=transitions[i].action, success=True))
+        lost = {item: c - after.counts.get(item, 0) for item, c in views[i].counts.items() if after.counts.get(item, 0) < c}
+        if n == 0:
+            amounts = {item: {d} for item, d in lost.items()}
+        else:
+            amounts = {item: ds | {lost[item]} for item, ds in amounts.items() if item in lost}
+    return {item: next(iter(ds)) for item, ds in amounts.items() if len(ds) == 1}
+
+
+def failure_candidates(
+    transitions: Sequence[Transition],
+    bias: ModeBias = ModeBias(),
+    *,
+    actions: Iterable[str] | None = None,
+    min_precision: float = 1.0,
+    learner: str = "symbolic",
+) -> list[Candidate]:
+    views = [view_of(t) for t in transitions]
+    items = sorted({i for v in views for i in v.counts})
+    by_action: dict[str, list[int]] = defaultdict(list)
+    for i, t in enumerate(transitions):
+        by_action[t.action].append(i)
+    wanted = set(actions) if actions is not None else None
+    out: list[Candidate] = []
+    seen_ids: set[str] = set()
+    for action in sorted(by_action):
+        if wanted is not None and action not in wanted:
+            continue
+        idx = by_action[action]
+        fail_pos = [p for p, i in enumerate(idx) if not transitions[i].success and not transitions[i].stochastic]
+        if not fail_pos:
+            continue
+        fail_mask = sum(1 << p for p in fail_pos)
+        ok_mask = sum(1 << p for p, i in enumerate(idx) if transitions[i].success)
+        found: list[tuple[tuple[Literal, ...], int]] = []
+        if ok_mask == 0:
+            found.append(((), fail_mask))
+        lits = candidate_literals(views, [idx[p] for p in fail_pos], bias, items)
+        cover = {}
+        for lit in lits:
+            bits = _bits(views, lit, idx)
+            cover[lit] = (bits & fail_mask, bits & ok_mask)
+        lits = [lit for lit in _merge_equal(lits, cover, _consumed(views, transitions, idx)) if cover[lit][0].bit_count() >= bias.min_support]
+
+        def precise(pos: int, neg: int) -> bool:
+            p, n = pos.bit_count(), neg.bit_count()
+            return p >= bias.min_support and p >= min_precision * (p + n)
+
+        alone = [lit for lit in lits if precise(*cover[lit])]
+        found.extend(((lit,), cover[lit][0]) for lit in alone)
+        if bias.max_literals >= 2 and ok_mask:
+            rest = [lit for lit in lits if lit not in set(alone) and cover[lit][1]]
+            rest.sort(key=lambda lit: (-cover[lit][0].bit_count(), lit.sort_key))
+            rest = rest[:150]
+            for a_i, a in enumerate(rest):
+                pa, na = cover[a]
+                for b in rest[a_i + 1 :]:
+                    if a.subject == b.subject and a.family in ("lacks", "holds_at_least") and b.family in ("lacks", "holds_at_least"):
+                        continue
+                    pos, neg = pa & cover[b][0], na & cover[b][1]
+                    if pos and precise(pos, neg):
+                        found.append((tuple(sorted((a, b), key=lambda lit: lit.sort_key)), pos))
+        found.sort(key=lambda f: (-f[1].bit_count(), len(f[0]), [lit.sort_key for lit in f[0]]))
+        argument = _argument(action) if bias.lift else None
+        for literals, pos in found[: bias.max_candidates_per_action]:
+            variants = [None]
+            if argument is not None and literals and any(lit.mentions(argument) for lit in literals):
+                variants.append(argument)
+            for lift in variants:
+                rid = rule_id(action, literals, lift is not None)
+                if rid in seen_ids:
+                    continue
+                seen_ids.add(rid)
+                rule = Rule(
+                    id=rid,
+                    kind="fail",
+                    clause=clause_for(rid, action, literals, lift),
+                    gloss=_gloss(action, literals, lift),
+                    provenance=Provenance(learner=learner, support=pos.bit_count()),
+                )
+                out.append(Candidate(rule, len(literals), pos.bit_count()))
+    return out

@@ -1,0 +1,167 @@
+"""The mode bias: which body literals the symbolic inducer may use, and what each one says.
+
+Literal families over the shared vocabulary (``count/3`` for inventory, ``holds/2`` for fluents):
+
+* ``lacks``: ``count(T,I,N), N < k``  (fewer than k of item I; tools held are items too)
+* ``holds_at_least``: ``count(T,I,N), N >= k``
+* ``holds``: ``holds(T,F)`` and ``absent``: ``not holds(T,F)`` for a fluent other than ``has/2``
+  (``near(M)``, ``facing(X)``, ``on(M)``, ``sees(C)``, ``sleeping``, ...)
+
+A literal whose fluent names the argument of a unary action (``go_to(tree)`` and
+``reachable(tree)``) can be *lifted*: ``occurs(T,go_to(X)), not holds(T,reachable(X))``.
+
+:class:`ModeBias` declares what is allowed; its defaults are generic (every fluent name seen,
+every item seen, thresholds 1..max_count). ``passive_actions`` name the actions that change no
+inventory on purpose: an item that changes during them drifts on its own (vitals that time wears
+down), and the effect inducer only gives it chance rules. Per-environment bias can come from a YAML file with the
+same fields.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+from ..errors import BadInputError
+from ..records import Transition
+
+
+class ModeBias(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    max_literals: int = 2
+    max_count: int = 9
+    count_families: tuple[str, ...] = ("lacks", "holds_at_least")
+    fluent_names: tuple[str, ...] | None = None
+    excluded_fluent_names: tuple[str, ...] = ("known",)
+    lift: bool = True
+    min_support: int = 1
+    passive_actions: tuple[str, ...] = ("go_to", "move", "noop")
+    max_candidates_per_action: int = 60
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> "ModeBias":
+        try:
+            data = yaml.safe_load(Path(path).read_text(encoding="utf-8")) or {}
+            return cls.model_validate(data)
+        except FileNotFoundError:
+            raise BadInputError(f"{path}: no such file") from None
+        except yaml.YAMLError as exc:
+            raise BadInputError(f"{path}: not YAML: {exc}") from None
+        except ValidationError as exc:
+            first = exc.errors()[0]
+            key = ".".join(str(x) for x in first["loc"])
+            raise BadInputError(f"{path}: key '{key}': {first['msg']}") from None
+
+    def allows_fluent(self, name: str) -> bool:
+        if name in self.excluded_fluent_names:
+            return False
+        return self.fluent_names is None or name in self.fluent_names
+
+
+@dataclass(frozen=True)
+class Literal:
+    """One body literal. ``family`` is lacks / holds_at_least / holds / absent."""
+
+    family: str
+    subject: str
+    k: int = 0
+
+    @property
+    def sort_key(self) -> tuple:
+        order = {"lacks": 0, "holds_at_least": 1, "absent": 2, "holds": 3}
+        return (order[self.family], self.subject, self.k)
+
+    def true_in(self, view: "StateView") -> bool:
+        if self.family == "lacks":
+            return view.counts.get(self.subject, 0) < self.k
+        if self.family == "holds_at_least":
+            return view.counts.get(self.subject, 0) >= self.k
+        if self.family == "holds":
+            return self.subject in view.fluents
+        return self.subject not in view.fluents
+
+    def asp(self, var: str, argument: str | None = None) -> str:
+        """The literal as clause text; with ``argument`` (the action's constant) replaced by X."""
+        subject = self.subject
+        if argument is not None:
+            subject = lift_text(subject, argument)
+        if self.family == "lacks":
+            return f"count(T,{subject},{var}), {var} < {self.k}"
+        if self.family == "holds_at_least":
+            return f"count(T,{subject},{var}), {var} >= {self.k}"
+        if self.family == "holds":
+            return f"holds(T,{subject})"
+        return f"not holds(T,{subject})"
+
+    def words(self) -> str:
+        if self.family == "lacks":
+            return f"fewer than {self.k} {self.subject}"
+        if self.family == "holds_at_least":
+            return f"at least {self.k} {self.subject}"
+        if self.family == "holds":
+            return self.subject
+        return f"not {self.subject}"
+
+    def slug(self) -> str:
+        subject = self.subject.replace("(", "_").replace(")", "").replace(",", "_")
+        return {"lacks": f"lacks_{subject}_{self.k}", "holds_at_least": f"{subject}_ge_{self.k}", "holds": subject, "absent": f"no_{subject}"}[self.family]
+
+    def mentions(self, argument: str) -> bool:
+        return lift_text(self.subject, argument) != self.subject
+
+
+def lift_text(text: str, argument: str) -> str:
+    """Replace the whole-word constant ``argument`` in a term text by the variable X."""
+    import re
+
+    return re.sub(rf"(?<![A-Za-z0-9_']){re.escape(argument)}(?![A-Za-z0-9_'(])", "X", text)
+
+
+@dataclass(frozen=True)
+class StateView:
+    counts: dict[str, int]
+    fluents: frozenset[str]
+
+
+def view_of(t: Transition) -> StateView:
+    counts: dict[str, int] = {}
+    fluents = set()
+    for fact in t.before:
+        if fact.startswith("has(") and fact.endswith(")") and "," in fact:
+            item, _, n = fact[4:-1].rpartition(",")
+            if n.lstrip("-").isdigit() and "(" not in item:
+                counts[item] = int(n)
+                continue
+        fluents.add(fact)
+    return StateView(counts, frozenset(fluents))
+
+
+def fluent_name(fact: str) -> str:
+    return fact.split("(", 1)[0]
+
+
+def candidate_literals(views: Sequence[StateView], failures: Iterable[int], bias: ModeBias, items: Iterable[str]) -> list[Literal]:
+    """Literals true in at least one failure of the action (the others can cover nothing)."""
+    failures = list(failures)
+    out: set[Literal] = set()
+    fluents_seen = set().union(*(v.fluents for v in views)) if views else set()
+    for i in failures:
+        v = views[i]
+        for item in items:
+            c = v.counts.get(item, 0)
+            if "lacks" in bias.count_families:
+                out.update(Literal("lacks", item, k) for k in range(c + 1, bias.max_count + 1))
+            if "holds_at_least" in bias.count_families:
+                out.update(Literal("holds_at_least", item, k) for k in range(1, min(c, bias.max_count) + 1))
+        for f in v.fluents:
+            if bias.allows_fluent(fluent_name(f)):
+                out.add(Literal("holds", f))
+        for f in fluents_seen - v.fluents:
+            if bias.allows_fluent(fluent_name(f)):
+                out.add(Literal("absent", f))
+    return sorted(out, key=lambda lit: lit.sort_key)
