@@ -13,18 +13,23 @@ transitions.
 
 from __future__ import annotations
 
-import argparse
-import contextlib
-import json
-import logging
 import sys
-import time
 from pathlib import Path
 
-from walle_asp.errors import WalleError
-from walle_asp.llm import LLMClient, LLMConfig, ProposeOptions, translate_rule
-from walle_asp.llm.server import LocalModelServer
-from walle_asp.llm.translation_set import clause_fire_set, load_translate_set
+# Run as a script, this folder comes first on sys.path, and its select.py would shadow the
+# standard library's select module that httpx needs.
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).resolve().parent]
+
+import argparse  # noqa: E402
+import contextlib  # noqa: E402
+import json  # noqa: E402
+import logging  # noqa: E402
+import time  # noqa: E402
+
+from walle_asp.errors import WalleError  # noqa: E402
+from walle_asp.llm import LLMClient, LLMConfig, ProposeOptions, translate_rule  # noqa: E402
+from walle_asp.llm.server import LocalModelServer  # noqa: E402
+from walle_asp.llm.translation_set import clause_fire_set, load_translate_set  # noqa: E402
 
 DEFAULT_SET = Path(__file__).resolve().parent.parent / "tests" / "fixtures" / "llm" / "translate_set.json"
 

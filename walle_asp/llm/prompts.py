@@ -11,8 +11,8 @@ from collections.abc import Iterable, Sequence
 from ..records import Transition
 
 INDUCE_VERSION = "induce-v1"
-TRANSLATE_VERSION = "translate-v3"
-REPAIR_VERSION = "repair-v3"
+TRANSLATE_VERSION = "translate-v4"
+REPAIR_VERSION = "repair-v4"
 PRIOR_VERSION = "prior-v1"
 
 SYSTEM = (
@@ -62,13 +62,17 @@ def describe_transition(t: Transition, *, predicted: bool | None = None) -> str:
     return f"- {'; '.join(parts)}"
 
 
-def names_seen(transitions: Iterable[Transition]) -> tuple[list[str], list[str]]:
-    """The actions and the fluent names (without arguments) in ``transitions``, sorted."""
-    actions, fluents = set(), set()
+def names_seen(transitions: Iterable[Transition]) -> tuple[list[str], list[str], list[str]]:
+    """The actions, the fluents other than inventory, and the inventory items in ``transitions``, sorted."""
+    actions, fluents, items = set(), set(), set()
     for t in transitions:
         actions.add(t.action)
-        fluents.update(f.split("(", 1)[0] for f in t.before)
-    return sorted(actions), sorted(fluents)
+        for fact in t.before:
+            if fact.startswith("has(") and "," in fact:
+                items.add(fact[4:].split(",", 1)[0])
+            else:
+                fluents.add(fact)
+    return sorted(actions), sorted(fluents), sorted(items)
 
 
 def induce_messages(mispredicted: Sequence[Transition], correct: Sequence[Transition], current_rules: str, max_rules: int) -> list[dict[str, str]]:
@@ -95,9 +99,14 @@ def translate_messages(rule: str, transitions: Sequence[Transition] = ()) -> lis
     """The instruction and vocabulary as the system message, the examples as earlier turns of the
     conversation (small models follow those far better than examples inside one message)."""
     system = ["Translate each game rule into one ASP clause. Answer with the clause only.", "", VOCABULARY]
-    actions, fluents = names_seen(transitions)
+    actions, fluents, items = names_seen(transitions)
     if actions:
-        system += ["", f"Actions in this game: {', '.join(actions)}", f"Fluents in this game: {', '.join(fluents)}"]
+        system += [
+            "",
+            f"Actions in this game: {', '.join(actions)}",
+            f"Fluents in this game: {', '.join(fluents)}",
+            f"Items counted with count(T, ITEM, N): {', '.join(items)}",
+        ]
     messages = [{"role": "system", "content": "\n".join(system)}]
     for text, clause in FEW_SHOT:
         messages += [{"role": "user", "content": f"Rule: {text}"}, {"role": "assistant", "content": clause}]
