@@ -49,3 +49,14 @@ def test_proposer_against_a_real_local_model(tmp_path):
 
     with socket.socket() as probe:
         assert probe.connect_ex(("127.0.0.1", port)) != 0, "the server still listens after the context exited"
+
+
+def test_a_server_that_cannot_load_its_model_is_reported_and_stopped(tmp_path):
+    from walle_asp.errors import LLMError
+
+    not_a_model = tmp_path / "broken.gguf"
+    not_a_model.write_bytes(b"this is not a GGUF file")
+    server = LocalModelServer(not_a_model, start_timeout=60)
+    with pytest.raises(LLMError, match="the local model server exited with code"):
+        server.start()
+    assert server._process is None

@@ -40,6 +40,11 @@ def test_valid_translation_becomes_a_gated_candidate(tmp_path):
     assert "action: place(table); predicted: success; observed: FAILED; feedback: You need more wood." in induce_prompt
     # correct transitions with a mispredicted action come first
     assert induce_prompt.index("has(wood,3)") < induce_prompt.index("has(sapling,1)")
+    translate_system = script.requests[1][0]["content"]
+    assert "Actions in this game: place(plant), place(table)" in translate_system
+    assert "Fluents in this game: near(tree)" in translate_system
+    assert "Items counted with count(T, ITEM, N): sapling, wood" in translate_system
+    assert script.requests[1][-1] == {"role": "user", "content": f"Rule: {RULE[2:]}"}
 
 
 def test_garbage_induction_answer_gives_an_empty_batch(tmp_path):
