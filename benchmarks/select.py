@@ -12,27 +12,30 @@ baseline, grounding and solving; generating the instance is timed apart.
 
 from __future__ import annotations
 
-import argparse
-import json
 import sys
-import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+HERE = Path(__file__).resolve().parent
+# This file has the standard library's name ``select``: keep its folder off the import path.
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != HERE]
+sys.path.insert(0, str(HERE.parent))
 
-from synthetic import generate  # noqa: E402
+import argparse  # noqa: E402
+import json  # noqa: E402
+import time  # noqa: E402
+
+from benchmarks.synthetic import generate  # noqa: E402
 from walle_asp.selection import greedy, select  # noqa: E402
 
 USC, BB = ("--opt-strategy=usc",), ("--opt-strategy=bb,hier",)
 HEURISTIC = ("--heuristic=Domain",)
 CONFIGURATIONS = {  # name: (decompose, arguments for the budgeted solves)
-    "parts, bb,hier + greedy heuristic (default)": (True, BB + HEURISTIC),
+    "parts (each part for every budget), bb,hier + greedy heuristic: the default": (True, BB + HEURISTIC),
     "parts, usc": (True, USC),
-    "whole, bb,hier + greedy heuristic": (False, BB + HEURISTIC),
-    "whole, bb,hier": (False, BB),
-    "whole, usc + greedy heuristic": (False, USC + HEURISTIC),
-    "whole, usc": (False, USC),
+    "one part (priced rules, then the budget), bb,hier + greedy heuristic": (False, BB + HEURISTIC),
+    "one part, bb,hier": (False, BB),
+    "one part, usc + greedy heuristic": (False, USC + HEURISTIC),
+    "one part, usc": (False, USC),
 }
 
 

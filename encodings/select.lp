@@ -9,8 +9,8 @@
 %                      candidates fire
 %   covers(R, G)       R fires on the transitions of group G
 %   seed(R)            R is in the greedy answer (read only with --heuristic=Domain)
-%   limit(K)           at most K rules (Python declares it #external, so that one grounding
-%                      answers several budgets, each solve assuming one limit)
+%   limit(K)           at most K rules (Python declares it #external and switches one K on
+%                      per solve, so that one grounding answers several budgets)
 % Parameters (-c name=value):
 %   budget             at most this many rules; -1 (the default): no limit
 %   tau, tau_scale     a chosen rule's precision F/(F+N) is at least tau/tau_scale; the default
@@ -18,9 +18,12 @@
 %                      -c tau=95 asks for 95 %
 %   at_least           the chosen rules cover at least this weight (the greedy answer's coverage:
 %                      it prunes the search and never cuts off an optimum); default 0
+%   rule_cost, cost_scale  each chosen rule costs rule_cost/cost_scale uncovered transitions at
+%                      the top priority (a Lagrangian price for the budget); default 0: none
 % Defines: selected(R); covered(G).
 % Shows:   selected/1.
-% Optimises, by priority: least uncovered weight (@3), fewest rules (@2), fewest body literals (@1).
+% Optimises, by priority: least uncovered weight, plus any rule prices (@3); fewest rules (@2);
+%                         fewest body literals (@1).
 %
 % Run: python -m clingo encodings/select.lp FACTS.lp --opt-strategy=usc -c budget=30
 
@@ -35,6 +38,8 @@
 #const tau = 100.
 #const tau_scale = 100.
 #const at_least = 0.
+#const rule_cost = 0.
+#const cost_scale = 1.
 
 { selected(R) } :- candidate(R, _).
 
@@ -45,7 +50,8 @@
 covered(G) :- covers(R, G), selected(R).
 :- #sum { W, G : covered(G), group(G, W) } < at_least.
 
-#minimize { W@3, G : group(G, W), not covered(G) }.
+#minimize { W * cost_scale@3, group, G : group(G, W), not covered(G) }.
+#minimize { rule_cost@3, rule, R : selected(R) }.
 #minimize { 1@2, R : selected(R) }.
 #minimize { S@1, R : selected(R), candidate(R, S) }.
 

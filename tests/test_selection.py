@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import itertools
 import subprocess
 import sys
@@ -244,22 +245,32 @@ def test_greedy_never_exceeds_exact_and_respects_the_budget(p, budget):
 
 
 def synthetic_instance(transitions: int, rules: int, seed: int):
-    sys.path.insert(0, str(ROOT / "benchmarks"))
-    try:
-        import synthetic
-    finally:
-        sys.path.pop(0)
-    return synthetic.generate(transitions, rules, seed)
+    """benchmarks/synthetic.py's instance (loaded by path: benchmarks/ is not a package)."""
+    name = "benchmarks_synthetic"
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(name, ROOT / "benchmarks" / "synthetic.py")
+        sys.modules[name] = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(sys.modules[name])
+    return sys.modules[name].generate(transitions, rules, seed)
+
+
+def test_parts_and_priced_search_prove_the_same_optimum():
+    p = synthetic_instance(10000, 300, 0).problem
+    by_parts = select(p, budget=30)
+    priced = select(p, budget=30, decompose=False)
+    assert by_parts.optimal and priced.optimal and by_parts.parts > 1 and priced.parts == 1
+    assert by_parts.covered == priced.covered > by_parts.greedy_covered
+    assert len(by_parts.selected) == len(priced.selected) == 30
 
 
 def test_out_of_time_still_returns_at_least_greedy_and_a_sound_bound():
+    # At precision 0.5 rules that name no action join every part into one, and proving the
+    # fewest literals among 30-rule answers takes far longer than the one second given here.
     p = synthetic_instance(10000, 300, 0).problem
-    proven = select(p, budget=30)
-    assert proven.optimal and proven.covered > proven.greedy_covered
-    hurried = select(p, budget=30, timeout=0.3, decompose=False)
-    assert not hurried.optimal
-    assert proven.covered >= hurried.covered >= hurried.greedy_covered == proven.greedy_covered
-    assert hurried.bound >= proven.covered
+    hurried = select(p, budget=30, min_precision=0.5, timeout=1.0)
+    assert hurried.parts == 1 and not hurried.optimal
+    assert hurried.bound >= hurried.covered >= hurried.greedy_covered
+    assert len(hurried.selected) <= 30
 
 
 def test_same_problem_same_answer():

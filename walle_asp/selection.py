@@ -18,22 +18,38 @@ Before solving, candidates that cannot change the optimum are removed, each with
   requiring it would keep more candidates without changing the optimum.
 
 The mispredicted transitions are then grouped by the set of kept rules that fire on them; a
-group is one atom weighted by its size, which keeps grounding small. The encoding is
-``encodings/select.lp``, solved with ``--opt-strategy=usc``, seeded with the greedy answer (a
-domain heuristic towards it, and its coverage as a floor), with a time limit. The answer is never
-worse than greedy: if the solver finds nothing better in time, the greedy answer is returned,
-with the best upper bound known.
+group is one atom weighted by its size, which keeps grounding small. Every solve runs
+``encodings/select.lp`` through the solver gateway, within one overall time limit:
+
+1. Without the budget (``--opt-strategy=usc``: a set cover, proven at once). If that optimum
+   fits the budget, it is the answer.
+2. Otherwise, if the kept rules split into *parts* that share no transition (rules about
+   different actions do), each part is solved for every budget it could use, from one
+   grounding (the budget is an external atom), and dynamic programming shares the budget
+   among the parts: exact, since every priority adds up over parts.
+3. A single part: rules are *priced* instead of counted (a Lagrangian relaxation, solved like
+   step 1); a priced optimum with exactly ``budget`` rules is the optimum, and every price gives
+   an upper bound on coverage. If no price lands on the budget, the budgeted problem is solved
+   from the best answer seen (domain heuristic towards it, its coverage as a floor).
+
+The answer never covers less than greedy's (seeded with it, and it is the fallback), and says
+whether it is proven optimal; if not, ``bound`` is the best proven upper bound on coverage.
+
+:func:`select_rules` does the same from rule files: candidates and a prior as rule sets,
+fire sets from :func:`walle_asp.consistency.fire_table`, a rule set to write back.
 """
 
 from __future__ import annotations
 
 import logging
+import math
 import re
 import time
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
+from functools import cached_property
 
 import clingo
 import clingo.ast
@@ -48,10 +64,10 @@ from .solver import Session, Source, parse_ast
 log = logging.getLogger(__name__)
 
 ENCODING = "select.lp"
-# Measured with benchmarks/select.py --compare: without a binding budget the problem is a set
-# cover, which core-guided search proves at once; with one it is a maximum coverage problem, where
-# core-guided search stalls (its cores span the budget) and model-improving search from the greedy
-# answer does best.
+# Measured with benchmarks/select.py --compare: without a binding budget (and with rules priced)
+# the problem is a set cover, which core-guided search proves at once; with a budget it is a
+# maximum coverage problem, where core-guided search stalls (its cores span the budget) and
+# model-improving search does best on the many small solves of a part.
 LOOSE_ARGS = ("--opt-strategy=usc",)
 BUDGETED_ARGS = ("--opt-strategy=bb,hier", "--heuristic=Domain")
 PRECISION_DENOMINATOR = 1000  # min_precision is read to the nearest 1/1000: the encoding's tau/tau_scale
@@ -101,8 +117,8 @@ class SelectionResult:
     selected: tuple[str, ...]
     covered: int
     mispredicted: int
-    optimal: bool
-    bound: int
+    optimal: bool  # proven on every priority: coverage, then fewest rules, then fewest literals
+    bound: int  # no selection within the budget covers more
     seconds: float
     greedy_selected: tuple[str, ...]
     greedy_covered: int
@@ -115,12 +131,18 @@ class SelectionResult:
     solve_seconds: float = 0.0
     ground_seconds: float = 0.0
 
+    @property
+    def coverage_optimal(self) -> bool:
+        """The coverage is proven maximal (fewer rules or literals may still be possible)."""
+        return self.optimal or self.covered >= self.bound
+
     def as_json(self) -> dict:
         return {
             "selected": list(self.selected),
             "covered": self.covered,
             "mispredicted": self.mispredicted,
             "optimal": self.optimal,
+            "coverage_optimal": self.coverage_optimal,
             "bound": self.bound,
             "seconds": round(self.seconds, 4),
             "greedy_selected": list(self.greedy_selected),
@@ -193,6 +215,10 @@ class Reduced:
     @property
     def coverable(self) -> int:
         return sum(self.group_weights)
+
+    @cached_property
+    def sizes(self) -> dict[str, int]:
+        return {c.id: c.size for c in self.kept}
 
 
 def reduce_problem(problem: SelectionProblem, threshold: Fraction) -> Reduced:
@@ -372,8 +398,7 @@ def selection_facts(reduced: Reduced, rules: Sequence[Candidate] | None = None, 
 
 
 def _answer(reduced: Reduced, ids: Sequence[str], proven: bool) -> _Answer:
-    sizes = {c.id: c.size for c in reduced.kept}
-    return _Answer(tuple(sorted(ids)), _covered(reduced, ids), sum(sizes[i] for i in ids), proven)
+    return _Answer(tuple(sorted(ids)), _covered(reduced, ids), sum(reduced.sizes[i] for i in ids), proven)
 
 
 def _covered(reduced: Reduced, ids: Sequence[str]) -> int:
@@ -392,7 +417,7 @@ class _Search:
     for one K before each solve, so that one grounding answers every budget of a part.
     """
 
-    def __init__(self, reduced: Reduced, rules: Sequence[Candidate], threshold: Fraction, args: Sequence[str], *, budget: int | None = None, seed: Sequence[str] = (), floor: int = 0, limits: int = 0):
+    def __init__(self, reduced: Reduced, rules: Sequence[Candidate], threshold: Fraction, args: Sequence[str], *, budget: int | None = None, seed: Sequence[str] = (), floor: int = 0, limits: int = 0, price: Fraction = Fraction(0)):
         self.reduced = reduced
         self.limits = limits
         self.weight = _weight(reduced, rules)
@@ -404,6 +429,8 @@ class _Search:
                 "-c", f"tau={threshold.numerator}",
                 "-c", f"tau_scale={threshold.denominator}",
                 "-c", f"at_least={floor}",
+                "-c", f"rule_cost={price.numerator}",
+                "-c", f"cost_scale={price.denominator}",
             ]
         )
         self.session.add(Source.from_file(encoding(ENCODING)))
@@ -500,7 +527,7 @@ class _Outcome:
     solve_seconds: float = 0.0
     parts: int = 1
 
-    def add_times(self, search: _Search) -> None:
+    def add_times(self, search: "_Search | _Outcome") -> None:
         self.ground_seconds += search.ground_seconds
         self.solve_seconds += search.solve_seconds
 
@@ -570,6 +597,58 @@ def _solve_by_parts(reduced: Reduced, parts: list[list[Candidate]], threshold: F
     return outcome
 
 
+def _priced_bound(answer: _Answer, price: Fraction, budget: int) -> int:
+    """The Lagrangian bound: no answer with at most ``budget`` rules covers more.
+
+    ``answer`` maximises coverage minus ``price`` per rule; any answer S within the budget has
+    cov(S) <= cov(S) - price * |S| + price * budget <= that maximum + price * budget.
+    """
+    return math.floor(answer.covered - price * len(answer.ids) + price * budget)
+
+
+def _solve_priced(reduced: Reduced, threshold: Fraction, budget: int, unlimited: _Answer, deadline: float, args: Sequence[str]) -> _Outcome:
+    """Price rules instead of counting them: the best answer within the budget seen, and a bound.
+
+    Between an answer over the budget and one within it, the next price makes both equally
+    good; a priced optimum with exactly ``budget`` rules is the budget's optimum. Stops when no
+    answer beats the two at their price: the bound is then the best this method proves.
+    """
+    outcome = _Outcome(None, reduced.coverable)
+    over, under = unlimited, _NOTHING
+    while time.perf_counter() < deadline:
+        price = Fraction(over.covered - under.covered, len(over.ids) - len(under.ids))
+        search = _Search(reduced, reduced.kept, threshold, args, price=price)
+        found, _ = search.solve(deadline - time.perf_counter())
+        outcome.add_times(search)
+        if found is None or not found.proven:
+            break
+        outcome.bound = min(outcome.bound, _priced_bound(found, price, budget))
+        if len(found.ids) <= budget and (outcome.answer is None or found.key > outcome.answer.key):
+            outcome.answer = _Answer(found.ids, found.covered, found.literals, len(found.ids) == budget)
+        if len(found.ids) == budget or found.covered - price * len(found.ids) <= under.covered - price * len(under.ids):
+            break
+        if len(found.ids) > budget:
+            over = found
+        else:
+            under = found
+    return outcome
+
+
+def _solve_budgeted(reduced: Reduced, threshold: Fraction, budget: int, unlimited: _Answer | None, seed: Sequence[str], floor: int, deadline: float, loose_args: Sequence[str], budgeted_args: Sequence[str]) -> _Outcome:
+    """One part with a binding budget: priced solves first, then the budget itself from the best seen."""
+    priced = _solve_priced(reduced, threshold, budget, unlimited, deadline, loose_args) if unlimited is not None else _Outcome(None, reduced.coverable)
+    if priced.answer is not None and priced.answer.proven:
+        return priced
+    if priced.answer is not None and priced.answer.covered > floor:
+        floor, seed = priced.answer.covered, priced.answer.ids
+    exact = _solve_whole(reduced, threshold, budget, seed, floor, deadline, budgeted_args)
+    exact.add_times(priced)
+    if exact.answer is None or (priced.answer is not None and priced.answer.key > exact.answer.key):
+        exact.answer = priced.answer
+    exact.bound = min(exact.bound, priced.bound)
+    return exact
+
+
 def _coverage_bound(reduced: Reduced, budget: int | None) -> int:
     """An upper bound on coverage: every coverable transition, or the ``budget`` largest rules."""
     if budget is None or budget >= len(reduced.kept):
@@ -592,11 +671,10 @@ def select(
 
     ``budget`` None means no limit on the number of rules. Never covers less than :func:`greedy`.
 
-    The problem is first solved without the budget (``loose_args``); if that optimum fits the
-    budget, it is the answer. Otherwise, if the rules split into parts that share no transition,
-    each part is solved for every budget it could use (``budgeted_args``) and the parts' answers
-    are combined by dynamic programming, which is exact because the objective adds up over parts;
-    if they do not split, the whole problem is solved with the budget.
+    ``timeout`` bounds all solving together. The steps are the module's: the problem without the
+    budget (``loose_args``); then by parts (``budgeted_args`` for each part's solves); or, for
+    one part (or ``decompose=False``), priced rules (``loose_args``) and then the budgeted
+    problem itself (``budgeted_args``).
     """
     start = time.perf_counter()
     _check_budget(budget)
@@ -616,15 +694,16 @@ def select(
         if len(parts) > 1:
             outcome = _solve_by_parts(reduced, parts, threshold, budget, unlimited, deadline, budgeted_args)
         else:
-            outcome = _solve_whole(reduced, threshold, budget, seed, greedy_covered, deadline, budgeted_args)
+            outcome = _solve_budgeted(reduced, threshold, budget, unlimited, seed, greedy_covered, deadline, loose_args, budgeted_args)
         outcome.ground_seconds += loose.ground_seconds
         outcome.solve_seconds += loose.solve_seconds
 
     answer, method = outcome.answer, "clingo"
-    if answer is None or answer.covered < greedy_covered:
-        answer, method = _answer(reduced, seed, False), "greedy"
+    fallback = _answer(reduced, seed, False)
+    if answer is None or answer.key < fallback.key:
+        answer, method = fallback, "greedy"
     optimal = answer.proven and method == "clingo"
-    bound = answer.covered if optimal else min(_coverage_bound(reduced, budget), max(outcome.bound, answer.covered))
+    bound = answer.covered if optimal else min(_coverage_bound(reduced, budget), outcome.bound)
     seconds = time.perf_counter() - start
     log.info(
         "selection: %d rules cover %d of %d (greedy %d); %s in %.3f s",
