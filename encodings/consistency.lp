@@ -8,12 +8,14 @@
 %          transition); contradicts(R,T) (it fires on a successful one); for effect rules
 %          effect_support(R,T,E) (the effect was observed: gained/lost as counted, becomes(F)
 %          when F holds after the action, stops(F) when it does not) and effect_contradicts(R,T,E)
-%          (T succeeded without it).
+%          (T succeeded without it); a chance rule (may/3) is contradicted when its effect shows
+%          in none of at least may_evidence (default 3) successes it fires on.
 % Shows:   stat(R,Fires,Support,Contradicts) per rule, predicted_fail(T), confusion(TP,FP,TN,FN)
 %          (failure is the positive class), example(R,T) (a situation R contradicts).
 %
 % Run: python -m clingo encodings/base.lp encodings/consistency.lp RULES.lp FACTS.lp
 
+#const may_evidence = 3.
 #defined outcome/2.
 #defined n/3.
 #defined rule/1.
@@ -48,9 +50,15 @@ stat(R, F, S, C) :- effect_rule(R),
     F = #sum { W, T, E : effect(R, T, E), weight(T, ok, W) },
     S = #sum { W, T, E : effect_support(R, T, E), weight(T, ok, W) },
     C = #sum { W, T, E : effect_contradicts(R, T, E), weight(T, ok, W) }.
-stat(R, F, S, 0) :- may_rule(R),
+% A chance rule is contradicted when its effect never shows in at least may_evidence successes.
+may_stat(R, F, S) :- may_rule(R),
     F = #sum { W, T, E : may(R, T, E), weight(T, ok, W) },
     S = #sum { W, T, E : may(R, T, E), observed_effect(T, E), weight(T, ok, W) }.
+stat(R, F, S, 0) :- may_stat(R, F, S), S > 0.
+stat(R, F, 0, 0) :- may_stat(R, F, 0), F < may_evidence.
+stat(R, F, 0, F) :- may_stat(R, F, 0), F >= may_evidence.
+observed_effect(T, becomes(F)) :- may(_, T, becomes(F)), after(T, F).
+observed_effect(T, stops(F)) :- may(_, T, stops(F)), observed(T), not after(T, F).
 
 confusion(TP, FP, TN, FN) :-
     TP = #sum { W, T : predicted(T, fail), weight(T, fail, W) },

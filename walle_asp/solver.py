@@ -189,6 +189,9 @@ class Session:
 
         With ``timeout``, a search still running is interrupted: with ``partial_ok`` the best
         model found so far is returned with ``timed_out=True``; otherwise :class:`SolverTimeout`.
+        ``timeout=None`` solves in the calling thread with no limit: for the small repeated
+        solves of a grounded world model, where starting a search thread would cost more than
+        the search.
         """
         result = SolveResult(satisfiable=None, ground_seconds=self.ground_seconds)
 
@@ -208,6 +211,13 @@ class Session:
                 on_model(model)
 
         start = time.perf_counter()
+        if timeout is None:
+            outcome = self.control.solve(assumptions=list(assumptions), on_model=_on_model)
+            result.seconds = time.perf_counter() - start
+            result.satisfiable = bool(outcome.satisfiable)
+            if result.satisfiable and result.costs:
+                result.optimal = True if outcome.exhausted else result.optimal
+            return result
         with self.control.solve(assumptions=list(assumptions), on_model=_on_model, async_=True) as handle:
             finished = handle.wait(timeout) if timeout is not None else handle.wait()
             if not finished:
