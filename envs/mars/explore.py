@@ -14,7 +14,8 @@ The policy is the recorder, not a learner: it reads the world's rules to steer (
 item, which materials kill or hurt when walked on, which it then avoids); the records hold only
 facts, actions and outcomes. Its go_to beliefs start as common sense and learn from its moves
 (a material entered is walkable, one that refuses a move is not). ``steps`` bounds the primitive
-steps of each episode; steps spent wandering to uncover the map are not recorded. The same
+steps of each episode; steps spent uncovering the map (walking to the edge of the seen map when
+a goal needs something not yet seen, or wandering) are not recorded. The same
 arguments give the same transitions: every draw comes from the seed, never from the clock.
 """
 
@@ -29,11 +30,18 @@ from walle_asp.records import Transition
 from .env import MarsEnv
 from .scene import Beliefs, Scene
 from .skills import CREATURES, Skills
-from .world import MATERIALS, World, load_world
+from .world import MAKEABLE, MATERIALS, PLACEABLE, World, load_world
 
 log = logging.getLogger(__name__)
 
 WANDER_STEPS = 6
+PURSUE = 0.65
+"""The share of choices that pursue the current goal (the rest probe or survive)."""
+GOAL_PATIENCE = 40
+"""Choices spent on one goal before another is drawn."""
+FRONTIER_STEPS = 8
+EXPLORE = "explore"
+"""What the goal planner answers when what it needs is not on the map seen so far."""
 RESERVE = 4
 """Steps kept back at the end of an episode, so that no skill is cut short by the budget."""
 
@@ -84,6 +92,9 @@ class Explorer:
         self.goal_age = 0
         while not self.env.done and self.left() > RESERVE:
             action = self._choose()
+            if action == EXPLORE:
+                self._explore_frontier()
+                continue
             if action is None or not self._affordable(action):
                 self._wander()
                 continue
@@ -113,6 +124,22 @@ class Explorer:
             self.skills.primitive(f"move_{direction}")
             self.used += 1
 
+    def _explore_frontier(self) -> None:
+        """Walk (unrecorded) toward one of the nearest cells at the edge of the seen map."""
+        frontier = self.scene.frontier()
+        if not frontier:
+            self._wander()
+            return
+        cell = self.rng.choice(frontier[:3])
+        for direction in (self.scene.path_to(cell) or ())[:FRONTIER_STEPS]:
+            if self.env.done or self.left() <= RESERVE or not self._safe_move(direction):
+                break
+            start = self.scene.pos
+            self.skills.primitive(f"move_{direction}")
+            self.used += 1
+            if self.scene.pos == start:
+                break
+
     def _safe_move(self, direction: str) -> bool:
         from .engine import DIRECTIONS
 
@@ -139,9 +166,11 @@ class Explorer:
         urgent = self._survival()
         if urgent is not None:
             return urgent
-        if self.rng.random() < 0.55:
+        if self.rng.random() < PURSUE:
             action = self._pursue()
-            if action is not None:
+            if action == EXPLORE and self.rng.random() < 0.5:
+                return EXPLORE
+            if action is not None and action != EXPLORE:
                 return action
         return self._probe()
 
@@ -201,10 +230,10 @@ class Explorer:
         known = sorted(self.scene.known)
         seen_kinds = sorted(set(self.scene.visible.values()))
         options: list[tuple[str, float]] = []
-        for tool in self.world.make:
-            options.append((f"make({tool})", 0.5))
-        for thing in self.world.place:
-            options.append((f"place({thing})", 0.6))
+        for tool in MAKEABLE:
+            options.append((f"make({tool})", 1.0))
+        for thing in PLACEABLE:
+            options.append((f"place({thing})", 1.0))
         for material in MATERIALS:
             weight = 0.9 if material in reachable else (0.15 if material in known else 0.05)
             kind = "drink" if material in self.world.drink else "collect"
@@ -226,24 +255,32 @@ class Explorer:
     # ------------------------------------------------------------------ goals through the tech tree
 
     def _pursue(self) -> str | None:
-        if self.goal is None or self.goal_age > 25:
-            self.goal = self._new_goal()
-            self.goal_age = 0
-        if self.goal is None:
-            return None
-        self.goal_age += 1
-        action = self._next(self.goal, depth=0, visiting=frozenset())
-        if action is None:
+        for _ in range(4):
+            if self.goal is None or self.goal_age > GOAL_PATIENCE or self._reached(self.goal):
+                self.goal = self._new_goal()
+                self.goal_age = 0
+            if self.goal is None:
+                return None
+            self.goal_age += 1
+            action = self._next(self.goal, depth=0, visiting=frozenset())
+            if action is not None:
+                return action
             self.goal = None
-        return action
+        return None
+
+    def _reached(self, goal: tuple) -> bool:
+        if goal[0] == "item":
+            return self._have(goal[1]) >= goal[2]
+        return bool(self.transitions) and self.transitions[-1].action == f"{goal[0]}({goal[1]})" and self.transitions[-1].success
 
     def _new_goal(self) -> tuple | None:
         goals = [("make", t) for t in self.world.make] + [("place", p) for p in self.world.place]
         goals += [("item", i, 1) for i in sorted({i for r in self.world.collect.values() for i in r.receive if i != "drink"})]
+        made = sum(n for (a, ok), n in self.seen.items() if ok and a.startswith("make("))
         weights = []
         for goal in goals:
             done = self.seen[(f"{goal[0]}({goal[1]})", True)] if goal[0] != "item" else 0
-            weights.append(1.0 / (1 + done))
+            weights.append((3.0 if goal[0] == "make" and not made else 1.0) / (1 + done))
         return self.rng.choices(goals, weights=weights)[0] if goals else None
 
     def _have(self, item: str) -> int:
@@ -279,7 +316,8 @@ class Explorer:
         for tool, rule in self.world.make.items():
             if tool == item:
                 return self._next_make(tool, depth + 1, visiting)
-        return None
+        ready = [m for m in providers if all(self._have(i) >= n for i, n in self.world.collect[m].require.items())]
+        return EXPLORE if ready else None
 
     def _next_make(self, tool: str, depth: int, visiting: frozenset) -> str | None:
         rule = self.world.make[tool]
@@ -311,7 +349,7 @@ class Explorer:
         for material in rule.where:
             if material in reachable:
                 return f"go_to({material})"
-        return None
+        return EXPLORE
 
 
 def _target_of(action: str) -> str | None:

@@ -275,6 +275,23 @@ class Scene:
         positions.append(stand if via_turn else (x, y))
         return Plan(target, moves, goal, tuple(positions))
 
+    def path_to(self, cell: tuple[int, int]) -> tuple[str, ...] | None:
+        """Moves that walk to ``cell`` over enterable cells (None if it cannot be reached)."""
+        dist = self.distances()
+        if not self._in(cell) or dist[cell] < 0:
+            return None
+        return self._path_to(dist, cell)
+
+    def frontier(self) -> list[tuple[int, int]]:
+        """Reachable cells next to a cell never seen, nearest first (ties by position)."""
+        dist = self.distances()
+        unseen_next = np.zeros(self.area, bool)
+        for name in MOVE_ORDER:
+            dx, dy = DIRECTIONS[name]
+            unseen_next |= _shift(~self.seen, -dx, -dy)
+        cells = np.argwhere((dist > 0) & unseen_next)
+        return sorted(((int(x), int(y)) for x, y in cells), key=lambda c: (int(dist[c]), c))
+
     def _in(self, cell) -> bool:
         return 0 <= cell[0] < self.area[0] and 0 <= cell[1] < self.area[1]
 

@@ -48,6 +48,7 @@ log = logging.getLogger(__name__)
 
 MAX_HITS = 12
 MAX_REPLANS = 8
+MAX_WAITS = 3
 CREATURES = ("cow", "zombie", "skeleton")
 EATABLE_TARGETS = CREATURES + ("plant",)
 
@@ -293,6 +294,12 @@ class Skills:
                 return _Nav(True, f"reached in {used} moves", False)
             replans += 1
             plan = self.scene.plan(target)
+            waits = 0
+            while plan is None and waits < MAX_WAITS and self.scene.visible and not self.env.done and used < limit:
+                self.primitive("noop")  # a creature may stand in the way or on the target: let it move
+                used += 1
+                waits += 1
+                plan = self.scene.plan(target)
             if plan is None:
                 return _Nav(False, f"no path left after {used} moves", True)
             if replans > MAX_REPLANS:
