@@ -16,16 +16,26 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-# This file has the standard library's name ``select``: keep its folder off the import path.
-sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != HERE]
-sys.path.insert(0, str(HERE.parent))
+
+if __name__ == "select":
+    # This file has the standard library's name, and a script run from this folder has the
+    # folder first on sys.path: whoever imports ``select`` then gets the real module.
+    import importlib.machinery
+    import importlib.util
+
+    _spec = importlib.machinery.PathFinder.find_spec("select", [p for p in sys.path if Path(p or ".").resolve() != HERE])
+    _real = importlib.util.module_from_spec(_spec)
+    _spec.loader.exec_module(_real)
+    sys.modules["select"] = _real
+else:
+    sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != HERE]
+    sys.path.insert(0, str(HERE.parent))
 
 import argparse  # noqa: E402
 import json  # noqa: E402
 import time  # noqa: E402
 
-from benchmarks.synthetic import generate  # noqa: E402
-from walle_asp.selection import greedy, select  # noqa: E402
+# The library is imported inside the functions: imported as ``select``, this file must not.
 
 USC, BB = ("--opt-strategy=usc",), ("--opt-strategy=bb,hier",)
 HEURISTIC = ("--heuristic=Domain",)
@@ -49,6 +59,9 @@ def budget_arg(text: str) -> int | None:
 
 
 def run_one(transitions: int, rules: int, budget: int | None, seed: int, min_precision: float, timeout: float) -> dict:
+    from benchmarks.synthetic import generate
+    from walle_asp.selection import greedy, select
+
     started = time.perf_counter()
     instance = generate(transitions, rules, seed)
     generated = time.perf_counter() - started
@@ -110,6 +123,9 @@ def sweep(seeds: int, transitions: int, rules: int, budget: int, min_precision: 
 
 
 def compare(transitions: int, rules: int, budget: int | None, seed: int, min_precision: float, timeout: float, as_json: bool) -> int:
+    from benchmarks.synthetic import generate
+    from walle_asp.selection import select
+
     problem = generate(transitions, rules, seed).problem
     rows = []
     for name, (decompose, args) in CONFIGURATIONS.items():

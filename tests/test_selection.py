@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib.util
 import itertools
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -331,3 +332,29 @@ def test_bad_parameters_are_named(kwargs, message):
     with pytest.raises(BadInputError) as error:
         select(greedy_trap(), **kwargs)
     assert str(error.value) == message
+
+
+# ---------------------------------------------------------------- the benchmark script
+
+
+def test_the_benchmark_prints_json_with_its_figures():
+    run = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / "select.py"), "--transitions", "2000", "--rules", "60", "--budget", "5", "--json"],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert run.returncode == 0, run.stderr
+    data = json.loads(run.stdout)
+    assert data["optimal"] is True and data["budget"] == 5 and data["selected"] <= 5
+    assert data["covered"] >= data["greedy_covered"] and data["seconds"] > 0
+
+
+def test_a_script_beside_the_benchmark_still_gets_the_standard_select_module(tmp_path):
+    # benchmarks/select.py is named like the standard library's module; a sibling script has
+    # benchmarks/ first on sys.path, and must still get the real one.
+    probe = ROOT / "benchmarks" / "select.py"
+    run = subprocess.run(
+        [sys.executable, "-c", "import sys; sys.path.insert(0, sys.argv[1]); import select; print(hasattr(select, 'select'), select.__name__)", str(probe.parent)],
+        capture_output=True, text=True, timeout=60,
+    )
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.split() == ["True", "select"]
