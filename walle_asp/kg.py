@@ -1,8 +1,8 @@
 """The knowledge graph: what each action requires, consumes and produces, and where things come from.
 
-Built with networkx from a rule set (learned or hand-written) and, for provenance, the transitions
-it was learnt from. Edges, each with the rule ids behind it, how many transitions support it and a
-few of their ids:
+Built with networkx from what a rule set's world model predicts (learned, hand-written or a
+world's true rules) and, for provenance, the transitions it was learnt from. Edges, each with the
+rule ids behind it, how many transitions of the action there are and a few of their ids:
 
 * ``requires``      action -> item (``amount``): a failure rule ``count(T,I,N), N < k``
 * ``needs_nearby``  action -> material: a failure rule ``not holds(T,near(M))``
@@ -21,7 +21,6 @@ import re
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
-import clingo
 import clingo.ast as A
 import networkx as nx
 
@@ -29,7 +28,6 @@ from .records import RuleFileHeader, RuleSet, Transition, atomic_write_text
 from .solver import Source, parse_ast
 
 EDGE_KINDS = ("requires", "needs_nearby", "consumes", "produces", "collected_from")
-_FREQ = re.compile(r"observed after (\d+)% of successes")
 
 
 def _walk(node):
@@ -142,78 +140,103 @@ class KnowledgeGraph:
         tmp.replace(path)
 
 
-def build(rulesets: RuleSet | Sequence[RuleSet], transitions: Sequence[Transition] = ()) -> KnowledgeGraph:
-    """The knowledge graph of ``rulesets``; with ``transitions``, edges name the ones behind them."""
-    from .consistency import fire_table
+PROBE_COUNT = 5
+_PROBABILITY = (
+    re.compile(r"observed after (\d+)% of successes"),
+    re.compile(r"\(p (0?\.\d+|1(?:\.0*)?)\)"),
+    re.compile(r"with probability (0?\.\d+|1(?:\.0*)?)"),
+)
 
-    rulesets = [rulesets] if isinstance(rulesets, RuleSet) else list(rulesets)
-    fires = fire_table(rulesets, transitions).fires if transitions else {}
-    by_action: dict[str, list[str]] = {}
-    for t in transitions:
-        if t.success:
-            by_action.setdefault(t.action, []).append(t.id)
-    kg = KnowledgeGraph()
+
+def chance_of(gloss: str) -> float | None:
+    """The probability a chance rule's gloss states, if it states one."""
+    for i, pattern in enumerate(_PROBABILITY):
+        match = pattern.search(gloss)
+        if match:
+            value = float(match.group(1))
+            return value / 100 if i == 0 else value
+    return None
+
+
+def _ground_actions(rulesets: Sequence[RuleSet]) -> set[str]:
+    """Ground action terms that rules name in ``occurs(T, A)``."""
+    found: set[str] = set()
     for rs in rulesets:
         for rule in rs.rules:
-            if rule.kind == "aux":
-                continue
-
-            def visit(stm: A.AST, rule=rule) -> None:
-                if stm.ast_type != A.ASTType.Rule:
-                    return
-                _edges_of(kg, rule, stm, fires.get(rule.id, ()), by_action)
-
+            def visit(stm: A.AST) -> None:
+                for n in _walk(stm):
+                    if n.ast_type == A.ASTType.SymbolicAtom and n.symbol.ast_type == A.ASTType.Function and n.symbol.name == "occurs" and len(n.symbol.arguments) == 2:
+                        text = _ground(n.symbol.arguments[1])
+                        if text:
+                            found.add(text)
             parse_ast(Source(rule.id, rule.clause), visit)
+    return found
+
+
+def _fluent_constants(rulesets: Sequence[RuleSet], transitions: Sequence[Transition]) -> tuple[set[str], set[str]]:
+    """Items and materials the rules and transitions speak of."""
+    items, materials = set(), set()
+    texts = [r.clause for rs in rulesets for r in rs.rules] + [f for t in transitions for f in t.before]
+    for text in texts:
+        items.update(re.findall(r"has\(([a-z_][a-z0-9_]*),", text))
+        items.update(re.findall(r"count\(T,([a-z_][a-z0-9_]*),", text))
+        items.update(re.findall(r"(?:gained|lost)\(([a-z_][a-z0-9_]*),", text))
+        materials.update(re.findall(r"near\(([a-z_][a-z0-9_]*)\)", text))
+    return items, materials
+
+
+def build(rulesets: RuleSet | Sequence[RuleSet], transitions: Sequence[Transition] = (), *, actions: Iterable[str] = ()) -> KnowledgeGraph:
+    """The knowledge graph of ``rulesets``, read off what their world model predicts.
+
+    Every action (those the rules name, those in ``transitions``, and ``actions``) is probed in a
+    rich state (``PROBE_COUNT`` of every item, every material near, facing grass): the effects it is
+    predicted to have give ``produces`` and ``consumes``; taking one item away (then finding the least
+    amount that works) gives ``requires``; taking one material away from near gives ``needs_nearby``.
+    Reading the rules' meaning rather than their syntax, this works for any rule file: learnt rules,
+    the common-sense prior, a world's true rules with their auxiliary predicates. With ``transitions``,
+    edges name the transitions of that action.
+    """
+    from .worldmodel import WorldModel
+
+    rulesets = [rulesets] if isinstance(rulesets, RuleSet) else list(rulesets)
+    universe = sorted(_ground_actions(rulesets) | {t.action for t in transitions} | set(actions))
+    items, materials = _fluent_constants(rulesets, transitions)
+    items -= {"health", "food", "drink", "energy"} - items
+    model = WorldModel(rulesets)
+    rich = [f"has({i},{PROBE_COUNT})" for i in sorted(items)] + [f"near({m})" for m in sorted(materials)] + ["facing(grass)", "on(grass)"]
+    glosses = {r.id: r.gloss for rs in rulesets for r in rs.rules}
+    by_action: dict[str, list[str]] = {}
+    for t in transitions:
+        by_action.setdefault(t.action, []).append(t.id)
+    kg = KnowledgeGraph()
+    for action in universe:
+        seen = by_action.get(action, ())
+        judgement = model.check(rich, action)
+        if not judgement.ok:
+            continue
+        for rule_id, kind, effect in model.effects(rich, action):
+            match = re.fullmatch(r"(gained|lost)\(([a-z_][a-z0-9_]*),(-?\d+)\)", effect)
+            if not match or int(match.group(3)) <= 0:
+                continue
+            verb, item, amount = match.group(1), match.group(2), int(match.group(3))
+            probability = None
+            if kind == "may":
+                probability = chance_of(glosses.get(rule_id, ""))
+                probability = 0.5 if probability is None else probability
+            edge = "produces" if verb == "gained" else "consumes"
+            kg.add(edge, action, item, rule=rule_id, support=len(seen), transitions=seen, amount=amount, probability=probability)
+            if edge == "produces" and action.startswith(("collect(", "drink(")):
+                kg.add("collected_from", item, action.split("(", 1)[1][:-1], rule=rule_id, support=len(seen), transitions=seen)
+        for item in sorted(items):
+            without = [f for f in rich if f != f"has({item},{PROBE_COUNT})"]
+            lacking = model.check(without, action)
+            if lacking.ok:
+                continue
+            need = next((k for k in range(1, PROBE_COUNT + 1) if model.check(without + [f"has({item},{k})"], action).ok), PROBE_COUNT)
+            kg.add("requires", action, item, rule=",".join(lacking.rules), support=len(seen), transitions=seen, amount=need)
+        for material in sorted(materials):
+            without = [f for f in rich if f != f"near({material})"]
+            lacking = model.check(without, action)
+            if not lacking.ok:
+                kg.add("needs_nearby", action, material, rule=",".join(lacking.rules), support=len(seen), transitions=seen)
     return kg
-
-
-def _edges_of(kg: KnowledgeGraph, rule, stm: A.AST, fired: Iterable[str], successes: dict[str, list[str]]) -> None:
-    action = None
-    for lit in stm.body:
-        if lit.ast_type == A.ASTType.Literal and lit.sign == A.Sign.NoSign and lit.atom.ast_type == A.ASTType.SymbolicAtom:
-            sym = lit.atom.symbol
-            if sym.ast_type == A.ASTType.Function and sym.name == "occurs" and len(sym.arguments) == 2:
-                action = _ground(sym.arguments[1])
-    if action is None:
-        return
-    support = rule.provenance.support or 0
-    if rule.kind == "fail":
-        comparisons = {}
-        for n in _walk(stm):
-            if n.ast_type == A.ASTType.Comparison and len(n.guards) == 1 and n.term.ast_type == A.ASTType.Variable:
-                g = n.guards[0]
-                if g.comparison == A.ComparisonOperator.LessThan and g.term.ast_type == A.ASTType.SymbolicTerm and g.term.symbol.type == clingo.SymbolType.Number:
-                    comparisons[n.term.name] = g.term.symbol.number
-        for lit in stm.body:
-            if lit.ast_type != A.ASTType.Literal or lit.atom.ast_type != A.ASTType.SymbolicAtom:
-                continue
-            sym = lit.atom.symbol
-            if sym.ast_type != A.ASTType.Function:
-                continue
-            if sym.name == "count" and lit.sign == A.Sign.NoSign and sym.arguments[2].ast_type == A.ASTType.Variable:
-                item, var = _ground(sym.arguments[1]), sym.arguments[2].name
-                if item and var in comparisons:
-                    kg.add("requires", action, item, rule=rule.id, support=support, transitions=fired, amount=comparisons[var])
-            elif sym.name == "holds" and lit.sign == A.Sign.Negation:
-                fluent = sym.arguments[1]
-                if fluent.ast_type == A.ASTType.Function and fluent.name == "near" and len(fluent.arguments) == 1:
-                    material = _ground(fluent.arguments[0])
-                    if material:
-                        kg.add("needs_nearby", action, material, rule=rule.id, support=support, transitions=fired)
-        return
-    head = stm.head.atom.symbol
-    effect = head.arguments[2]
-    if effect.ast_type != A.ASTType.Function or effect.name not in ("gained", "lost") or len(effect.arguments) != 2:
-        return
-    item, amount = _ground(effect.arguments[0]), _ground(effect.arguments[1])
-    if item is None or amount is None or not amount.lstrip("-").isdigit():
-        return
-    probability = None
-    if rule.kind == "may":
-        match = _FREQ.search(rule.gloss)
-        probability = int(match.group(1)) / 100 if match else 0.5
-    kind = "produces" if effect.name == "gained" else "consumes"
-    kg.add(kind, action, item, rule=rule.id, support=support, transitions=successes.get(action, ()), amount=int(amount), probability=probability)
-    if kind == "produces" and action.startswith(("collect(", "drink(")):
-        material = action.split("(", 1)[1][:-1]
-        kg.add("collected_from", item, material, rule=rule.id, support=support, transitions=successes.get(action, ()))

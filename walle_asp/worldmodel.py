@@ -261,6 +261,7 @@ class WorldModel:
     _grounded: dict[int, _Grounded] = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
+        self._last_effects: list[tuple[str, str, str]] = []
         self.rulesets = list(self.rulesets)
         self._rules_text = program_text(self.rulesets)
         self._why_text = _explanation_rules(self.rulesets)
@@ -301,7 +302,8 @@ class WorldModel:
         session.add(Source.from_file(encoding("plan.lp")))
         session.add(Source("<rules>", self._rules_text))
         session.add(Source("<explanations>", self._why_text))
-        session.add(Source("<universe>", self._universe() + "#show next(F) : state(F,2).\n"))
+        shows = "#show next(F) : state(F,2).\n#show effect_at(R,E) : effect(R,1,E).\n#show chance_at(R,E) : may(R,1,E).\n"
+        session.add(Source("<universe>", self._universe() + shows))
         session.ground()
         atoms = session.control.symbolic_atoms
         init = {}
@@ -327,6 +329,7 @@ class WorldModel:
         nxt: list[str] = []
         rules: list[str] = []
         reasons: dict[str, list[clingo.Symbol]] = {}
+        self._last_effects = []
         for sym in g.session.solve(assumptions=[lit if lit in true else -lit for lit in g.externals]).model:
             text = str(sym)
             if text.startswith("next("):
@@ -335,7 +338,18 @@ class WorldModel:
                 rules.append(text[8:].rsplit(",", 1)[0])
             elif text.startswith("why("):
                 reasons.setdefault(sym.arguments[0].name, []).append(sym.arguments[2])
+            elif text.startswith(("effect_at(", "chance_at(")):
+                self._last_effects.append((sym.arguments[0].name, "effect" if text[0] == "e" else "may", str(sym.arguments[1])))
         return not rules, sorted(nxt), sorted(rules), reasons
+
+    def effects(self, state: Sequence[str], action: str) -> list[tuple[str, str, str]]:
+        """(rule id, ``effect`` or ``may``, effect term) predicted for ``action`` in ``state``."""
+        current = sorted({canonical_term(f) for f in state})
+        action = canonical_term(action)
+        self._grow(current, [action])
+        self._last_effects = []
+        self._step(current, action)
+        return sorted(self._last_effects)
 
     def verify(self, state: Sequence[str], plan: Sequence[str]) -> PlanReport:
         """Check each step in the state the earlier ones are predicted to leave.

@@ -1,0 +1,71 @@
+"""Model-predictive control: propose, judge, feed back, re-propose, then commit.
+
+Each decision: the planner proposes an action; the world model checks it (and, with look-ahead
+``k > 1``, the next ``k - 1`` actions the planner would take in the states the model predicts);
+when a step is predicted to fail, the world model's feedback (the rule, the unmet conditions, the
+knowledge graph's hints) is absorbed into the planner's beliefs and the planner proposes again,
+up to ``rounds`` times. Without a world model (the common-sense agent) the first proposal is
+committed as it is.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+
+from ..worldmodel import Judgement, WorldModel
+from .planner import EXPLORE, Planner, Step
+
+
+@dataclass
+class Decision:
+    action: str
+    goal: str
+    rounds: int
+    feedback: list[str] = field(default_factory=list)
+    predicted_ok: bool | None = None
+
+
+@dataclass
+class MPC:
+    planner: Planner
+    model: WorldModel | None = None
+    rounds: int = 4
+    lookahead: int = 1
+
+    def decide(self, facts: list[str], unlocked: Iterable[str], blocked: set[str]) -> Decision:
+        unlocked = set(unlocked)
+        feedback: list[str] = []
+        rejected: set[str] = set()
+        for round_ in range(1, self.rounds + 1):
+            step = self.planner.propose(facts, unlocked, blocked | rejected)
+            if step is None:
+                return Decision(EXPLORE, "nothing in reach", round_, feedback)
+            if step.action == EXPLORE or self.model is None:
+                return Decision(step.action, step.goal, round_, feedback)
+            failing = self._first_failure(facts, step, unlocked, blocked | rejected)
+            if failing is None:
+                return Decision(step.action, step.goal, round_, feedback, predicted_ok=True)
+            action, judgement = failing
+            feedback.append(judgement.feedback(action))
+            changed = self.planner.book.absorb(action, judgement)
+            if not changed or action == step.action:
+                rejected.add(action)
+        return Decision(EXPLORE, "every proposal predicted to fail", self.rounds, feedback, predicted_ok=False)
+
+    def _first_failure(self, facts: list[str], step: Step, unlocked: set[str], blocked: set[str]) -> tuple[str, Judgement] | None:
+        """The first action of the planner's next ``lookahead`` steps the model predicts to fail."""
+        state = list(facts)
+        action = step.action
+        for depth in range(self.lookahead):
+            judgement = self.model.check(state, action)
+            if not judgement.ok:
+                return action, judgement
+            if depth + 1 == self.lookahead:
+                break
+            state = list(self.model.predict(state, action) or state)
+            nxt = self.planner.propose(state, unlocked, blocked)
+            if nxt is None or nxt.action in (EXPLORE, "go_to") or nxt.action.startswith(("go_to(", "attack(", "eat(")):
+                break
+            action = nxt.action
+        return None

@@ -1,0 +1,274 @@
+"""A goal-directed planner toward a world's achievements, planning with its own beliefs.
+
+The planner is the agent's proposer (in the paper, an LLM; here a planner that believes what its
+:class:`~walle_asp.agents.beliefs.RecipeBook` says, common sense by default). It turns each
+achievement not yet unlocked into a goal, chains backwards through what it believes an action
+needs (items, stations nearby, a target in reach) and what produces each item, and proposes the
+first action of the cheapest chain. Survival comes first when a vital runs low.
+
+Goals: ``have(I, n)`` (hold at least n of item I), ``do(A)`` (an action), ``near(S)`` (a station
+in the 3x3 square). The plan cost is a rough count of skills, with travel and chance folded in; it
+only ranks goals.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+
+from .beliefs import RecipeBook
+
+CREATURES = ("cow", "zombie", "skeleton")
+DEFAULT_PLACEABLE = ("grass", "sand", "path")
+EXPLORE = "explore"
+MAX_DEPTH = 7
+MAX_COST = 10_000.0
+
+
+@dataclass(frozen=True)
+class View:
+    """The facts of a state, indexed for planning."""
+
+    counts: dict[str, int]
+    fluents: frozenset[str]
+
+    @classmethod
+    def of(cls, facts: Iterable[str]) -> "View":
+        counts: dict[str, int] = {}
+        fluents = set()
+        for f in facts:
+            if f.startswith("has(") and f.endswith(")"):
+                item, _, n = f[4:-1].rpartition(",")
+                if n.isdigit():
+                    counts[item] = int(n)
+                    continue
+            fluents.add(f)
+        return cls(counts, frozenset(fluents))
+
+    def count(self, item: str) -> int:
+        return self.counts.get(item, 0)
+
+    def has(self, fluent: str) -> bool:
+        return fluent in self.fluents
+
+    @property
+    def facing(self) -> str | None:
+        for f in self.fluents:
+            if f.startswith("facing("):
+                return f[7:-1]
+        return None
+
+
+@dataclass(frozen=True)
+class Step:
+    action: str
+    cost: float
+    goal: str
+
+
+@dataclass
+class Planner:
+    book: RecipeBook
+    achievements: Sequence[str]
+    placeable: set[str] = field(default_factory=lambda: set(DEFAULT_PLACEABLE))
+    low: int = 3
+    tries: dict[tuple[str, str], list[int]] = field(default_factory=dict)
+    judge: Callable[[frozenset[str], str], bool] | None = None
+    """The world model, when there is one: asked about an action the planner's beliefs hold back."""
+
+    def observe(self, action: str, success: bool, gained: Iterable[str]) -> None:
+        """Count, per producer believed in, how often doing it gave the item: a producer that keeps
+        succeeding without giving what it was done for loses the planner's trust."""
+        gained = set(gained)
+        for item, ways in self.book.produces.items():
+            if action in ways and success:
+                entry = self.tries.setdefault((action, item), [0, 0])
+                entry[0] += 1
+                entry[1] += item in gained
+
+    def chance(self, action: str, item: str, believed: float) -> float:
+        tries, gains = self.tries.get((action, item), (0, 0))
+        return (gains + 2 * believed) / (tries + 2)
+
+    def propose(self, facts: Iterable[str], unlocked: Iterable[str], blocked: set[str] = frozenset()) -> Step | None:
+        """The first action of the cheapest plan toward a goal, or ``explore`` when none is in reach."""
+        self._facts = frozenset(facts)
+        self._judged: dict[str, bool] = {}
+        view = View.of(self._facts)
+        self._blocked = set(blocked)
+        survival = self._survival(view)
+        if survival is not None:
+            return survival
+        best: Step | None = None
+        for goal in self.goals(view, set(unlocked)):
+            step = self._solve(view, goal, frozenset(), 0)
+            if step is not None and step.action != "" and (best is None or step.cost < best.cost):
+                best = Step(step.action, step.cost, goal)
+        return best
+
+    def goals(self, view: View, unlocked: set[str]) -> list[str]:
+        out = []
+        for a in self.achievements:
+            if a in unlocked:
+                continue
+            kind, _, what = a.partition("_")
+            if kind == "collect":
+                out.append(f"have({what},{view.count(what) + 1})")
+            elif kind in ("place", "make"):
+                out.append(f"do({kind}({what}))")
+            elif a == "eat_plant":
+                out.append("do(eat(plant))")
+            elif kind in ("kill", "defeat"):
+                out.append(f"do(attack({what}))")
+            elif kind == "eat":
+                out.append(f"do(eat({what}))")
+            elif a == "wake_up" and view.count("energy") < 9 and not view.has("night"):
+                out.append("do(sleep)")
+        return out
+
+    def _survival(self, view: View) -> Step | None:
+        if view.has("sees(zombie)") and view.count("health") < 9 and "attack(zombie)" not in self._blocked and "attack(zombie)" not in self.book.impossible:
+            if view.has("facing(zombie)") or view.has("reachable(zombie)"):
+                return Step("attack(zombie)", 2, "survive: defend")
+        for vital in ("drink", "food"):
+            if view.count(vital) <= self.low:
+                step = self._solve(view, f"have({vital},{view.count(vital) + 1})", frozenset(), 0)
+                if step is not None and step.action not in ("", EXPLORE):
+                    return Step(step.action, step.cost, f"survive: {vital}")
+        tired = view.count("energy") <= (1 if view.has("night") else self.low)
+        if tired and "sleep" not in self.book.impossible and "sleep" not in self._blocked:
+            return Step("sleep", 1, "survive: energy")
+        return None
+
+    # ------------------------------------------------------------------ backward chaining
+
+    def _solve(self, view: View, goal: str, chain: frozenset, depth: int) -> Step | None:
+        if goal in chain or depth > MAX_DEPTH:
+            return None
+        chain = chain | {goal}
+        kind, arg = goal.split("(", 1)
+        arg = arg[:-1]
+        if kind == "have":
+            item, _, n = arg.rpartition(",")
+            return self._have(view, item, int(n), chain, depth)
+        if kind == "near":
+            return self._near(view, arg, chain, depth)
+        return self._do(view, arg, chain, depth)
+
+    def _have(self, view: View, item: str, n: int, chain, depth) -> Step | None:
+        if view.count(item) >= n:
+            return Step("", 0, "")
+        best = None
+        for action, (amount, believed) in sorted(self.book.produces.get(item, {}).items()):
+            p = self.chance(action, item, believed)
+            if p < 0.03:
+                continue
+            step = self._solve(view, f"do({action})", chain, depth + 1)
+            if step is None:
+                continue
+            repeats = max(1, -(-(n - view.count(item)) // max(1, amount)))
+            cost = step.cost + (repeats - 1) * 2 + (1 / max(p, 0.05) - 1) * 2
+            if best is None or cost < best.cost:
+                best = Step(step.action, cost, "")
+        return best
+
+    def _near(self, view: View, station: str, chain, depth) -> Step | None:
+        if view.has(f"near({station})"):
+            return Step("", 0, "")
+        if view.has(f"reachable({station})") and f"go_to({station})" not in self._blocked:
+            return Step(f"go_to({station})", 3, "")
+        return self._solve(view, f"do(place({station}))", chain, depth + 1)
+
+    def _drop_false_beliefs(self, view: View, action: str) -> None:
+        """The world model says ``action`` works now: what the beliefs required and is missing is not
+        required after all."""
+        for item, k in list(self.book.requires.get(action, {}).items()):
+            if view.count(item) < k:
+                del self.book.requires[action][item]
+        for item, k in list(self.book.consumes.get(action, {}).items()):
+            if view.count(item) < k:
+                del self.book.consumes[action][item]
+        for station in list(self.book.nearby.get(action, ())):
+            if not view.has(f"near({station})"):
+                self.book.nearby[action].discard(station)
+
+    def _requirements(self, view: View, action: str, chain, depth) -> Step | None:
+        """The first unmet requirement's step, Step('', 0) when all are met, None when one cannot be."""
+        total = 0.0
+        first = None
+        for item, k in sorted(self.book.needed(action).items()):
+            if view.count(item) < k:
+                step = self._solve(view, f"have({item},{k})", chain, depth + 1)
+                if step is None:
+                    return None
+                total += step.cost
+                first = first or step.action
+        for station in sorted(self.book.nearby.get(action, ())):
+            if not view.has(f"near({station})"):
+                step = self._solve(view, f"near({station})", chain, depth + 1)
+                if step is None:
+                    return None
+                total += step.cost
+                first = first or step.action
+        for fluent in sorted(self.book.needs.get(action, ())):
+            if view.has(fluent):
+                continue
+            if fluent.startswith("facing("):
+                target = fluent[7:-1]
+                if view.has(f"reachable({target})") and f"go_to({target})" not in self._blocked:
+                    total += 3
+                    first = first or f"go_to({target})"
+                    continue
+            return None
+        return Step(first or "", total, "")
+
+    def _doable_now(self, view: View, action: str) -> bool:
+        """The world model's word on an action the beliefs say is not ready (only in the state now)."""
+        if self.judge is None or view.fluents != View.of(self._facts).fluents:
+            return False
+        if action not in self._judged:
+            self._judged[action] = self.judge(self._facts, action)
+        return self._judged[action]
+
+    def _do(self, view: View, action: str, chain, depth) -> Step | None:
+        if action in self.book.impossible or action in self._blocked:
+            return None
+        reqs = self._requirements(view, action, chain, depth)
+        if (reqs is None or reqs.action) and not action.startswith(("go_to(", "attack(", "eat(")) and self._doable_now(view, action):
+            self._drop_false_beliefs(view, action)
+            reqs = Step("", 0, "")
+        if reqs is None:
+            return None
+        if reqs.action:
+            return Step(reqs.action, reqs.cost + 1, "")
+        name, _, arg = action.partition("(")
+        arg = arg[:-1]
+        avoid = self.book.avoid.get(action, set())
+        if name in ("collect", "drink", "attack", "eat", "go_to"):
+            target = "plant" if action == "eat(plant)" else arg
+            if action == "eat(plant)":
+                if view.has("reachable(ripe_plant)") or view.has("facing(ripe_plant)"):
+                    return Step(action, 3, "")
+                if view.has("known(plant)"):
+                    return None
+                return self._solve(view, "do(place(plant))", chain, depth + 1)
+            if view.has(f"facing({target})"):
+                return Step(action, 1, "")
+            if view.has(f"reachable({target})"):
+                return Step(action, 4 if target not in CREATURES else 8, "")
+            return Step(EXPLORE, 25 if target not in CREATURES else 60, "")
+        if name == "place":
+            facing = view.facing
+            if facing in self.placeable and f"facing({facing})" not in avoid:
+                return Step(action, 1, "")
+            for material in sorted(self.placeable):
+                if f"facing({material})" in avoid or f"go_to({material})" in self._blocked:
+                    continue
+                if view.has(f"reachable({material})"):
+                    return Step(f"go_to({material})", 3, "")
+            return None
+        if any(view.has(f) for f in avoid):
+            return None
+        if name == "sleep" and view.count("energy") >= 9:
+            return None
+        return Step(action, 1, "")

@@ -1,0 +1,294 @@
+"""Agents playing Mars: the common-sense agent, WALL-E (learning inside the run), and the oracle.
+
+* ``prior``: the planner with common-sense beliefs, no world model. An action that fails is not
+  proposed again for a while (after three failures, not again this episode).
+* ``walle``: the same planner, with MPC against a world model whose rules are learnt inside the
+  run from the agent's own transitions (the first ``learn_episodes`` episodes; their steps count).
+  The model starts as the common-sense prior; after a misprediction, once ``learn_every`` new
+  transitions have gathered (and at the end of each episode), an alignment iteration runs on
+  everything seen so far. When the planner has nothing in reach, WALL-E experiments: it tries an
+  action on a reachable material its model predicts nothing about, to learn what it gives.
+* ``oracle``: the same planner with MPC against the world's true rules: the ceiling.
+
+Where the knowledge sits (``knowledge_in``): ``model`` (the paper's best: the planner keeps common
+sense and is corrected by the model's feedback) or ``prompt`` (the planner's beliefs are read off
+the learnt knowledge graph, and no world model judges its proposals). ``knowledge`` chooses what
+the world model uses: ``rules`` (failure rules and effects), ``kg`` (hints from the knowledge graph),
+``scene`` (the scene graph's known/reachable facts for exploring and navigating).
+"""
+
+from __future__ import annotations
+
+import logging
+import random
+import time
+from collections import Counter
+from collections.abc import Callable, Sequence
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from ..align import AlignConfig, Aligner
+from ..kg import KnowledgeGraph, build
+from ..records import RuleFileHeader, RuleSet, Transition
+from ..worldmodel import WorldModel
+from .beliefs import RecipeBook
+from .mpc import MPC
+from .planner import EXPLORE, Planner
+
+log = logging.getLogger(__name__)
+
+AGENT_KINDS = ("prior", "walle", "oracle")
+FRONTIER_STEPS = 8
+BLOCK_STEPS = 40
+
+
+class AgentSpec(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    kind: str = Field(pattern="^(prior|walle|oracle)$")
+    name: str | None = None
+    rounds: int = 4
+    lookahead: int = 2
+    learn_episodes: int = 5
+    learn_every: int = 12
+    budget: int | None = None
+    knowledge: tuple[str, ...] = ("rules", "kg", "scene")
+    knowledge_in: str = Field(default="model", pattern="^(model|prompt)$")
+    experiments: bool = True
+
+    @property
+    def label(self) -> str:
+        return self.name or self.kind
+
+
+class EpisodeResult(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    world: str
+    agent: str
+    episode: int
+    seed: int
+    reward: float
+    achievements: tuple[str, ...]
+    steps: int
+    actions: int
+    failures: int
+    predicted_failures: int
+    mispredictions: int
+    rules: int
+    learn_seconds: float
+    seconds: float
+    died: bool
+
+
+def action_universe(world) -> list[str]:
+    """Every high-level action term of a Mars world, for probing a world model's knowledge."""
+    from ..envs.mars.world import MAKEABLE, MATERIALS, PLACEABLE
+
+    out = {f"collect({m})" for m in MATERIALS} | {f"drink({m})" for m in MATERIALS}
+    out |= {f"place({x})" for x in PLACEABLE} | {f"make({x})" for x in MAKEABLE}
+    out |= {f"attack({c})" for c in ("cow", "zombie", "skeleton")} | {f"eat({c})" for c in ("cow", "zombie", "skeleton", "plant")}
+    out.add("sleep")
+    return sorted(out)
+
+
+def _prior_rules() -> RuleSet:
+    from ..learning import default_prior
+
+    return default_prior()
+
+
+class AgentRun:
+    """One agent over a sequence of episodes in one world (learning carries across episodes)."""
+
+    def __init__(self, spec: AgentSpec, world: str, *, steps: int = 1000, seed: int = 0, prior: RuleSet | None = None):
+        from ..envs.mars.env import MarsEnv
+        from ..envs.mars.scene import Beliefs, Scene
+        from ..envs.mars.skills import Skills
+        from ..envs.mars.world import load_world
+
+        self.spec = spec
+        self.world_name = world
+        self.world = load_world(world)
+        self.steps = steps
+        self.seed = seed
+        self.env = MarsEnv(self.world)
+        self.scene = Scene(self.env.engine.area, beliefs=Beliefs(), learn_materials=True)
+        self.skills = Skills(self.env, self.scene, run_seed=seed)
+        self.prior = prior or _prior_rules()
+        self.actions = action_universe(self.world)
+        self.prior_book = RecipeBook.from_kg(build(self.prior, actions=self.actions))
+        self.rules: RuleSet | None = None
+        self.aligner: Aligner | None = None
+        if spec.kind == "oracle":
+            from ..envs.mars.truth import ground_truth
+
+            self.rules = ground_truth(self.world)
+        elif spec.kind == "walle":
+            self.aligner = Aligner(self.prior, AlignConfig(budget=spec.budget), RuleFileHeader(learner="walle-asp agent", env="mars", world=self.world.name))
+            self.rules = self.prior
+        self.model: WorldModel | None = None
+        self.kg: KnowledgeGraph | None = None
+        self._rebuild([])
+        self.tried: set[str] = set()
+        self.learn_seconds = 0.0
+
+    # ------------------------------------------------------------------ knowledge
+
+    def _rebuild(self, buffer: Sequence[Transition]) -> None:
+        if self.rules is None:
+            self.model, self.kg = None, None
+            return
+        self.kg = build(self.rules, buffer, actions=self.actions) if "kg" in self.spec.knowledge else None
+        if "rules" in self.spec.knowledge and self.spec.knowledge_in == "model":
+            self.model = WorldModel([self.rules], kg=self.kg)
+        elif self.spec.knowledge_in == "model" and self.kg is not None:
+            self.model = WorldModel([RuleSet()], kg=self.kg)
+        else:
+            self.model = None
+
+    def _book(self) -> RecipeBook:
+        if self.spec.knowledge_in == "prompt" and self.rules is not None:
+            return RecipeBook.from_kg(self.kg if self.kg is not None else build(self.rules, actions=self.actions))
+        return self.prior_book.copy()
+
+    def _learn(self, batch: list[Transition]) -> None:
+        if self.aligner is None or not batch:
+            return
+        start = time.perf_counter()
+        self.aligner.step(batch)
+        self.rules = self.aligner.model
+        self._rebuild(self.aligner.buffer)
+        self.learn_seconds += time.perf_counter() - start
+
+    # ------------------------------------------------------------------ playing
+
+    def run(self, episodes: int, on_episode: Callable[[EpisodeResult], None] | None = None) -> list[EpisodeResult]:
+        out = []
+        for e in range(episodes):
+            result = self.episode(e)
+            out.append(result)
+            if on_episode:
+                on_episode(result)
+        return out
+
+    def episode(self, index: int) -> EpisodeResult:
+        from ..envs.mars.explore import episode_seed
+
+        start = time.perf_counter()
+        learn_before = self.learn_seconds
+        seed = episode_seed(self.seed, index)
+        rng = random.Random(seed)
+        facts = self.skills.begin_episode(seed, index)
+        planner = Planner(self._book(), list(self.world.achievements))
+        if self.model is not None and self.spec.knowledge_in == "model":
+            planner.judge = lambda facts, action: self.model.check(sorted(facts), action).ok
+        mpc = MPC(planner, self.model if "rules" in self.spec.knowledge or "kg" in self.spec.knowledge else None, self.spec.rounds, self.spec.lookahead)
+        learning = self.aligner is not None and index < self.spec.learn_episodes
+        blocked_until: dict[str, int] = {}
+        failures: Counter = Counter()
+        pending: list[Transition] = []
+        mispredicted_since = 0
+        actions = fails = predicted_failures = mispredictions = 0
+        while not self.env.done and self.env.step_count < self.steps:
+            now = self.env.step_count
+            blocked = {a for a, until in blocked_until.items() if until > now}
+            decision = mpc.decide(facts, self.env.engine.unlocked, blocked)
+            predicted_failures += len(decision.feedback)
+            action = decision.action
+            if action == EXPLORE:
+                action = self._experiment(facts, rng, blocked) if self.aligner is not None and self.spec.experiments and learning else None
+                if action is None:
+                    self._explore(rng)
+                    facts = self.skills.state()
+                    continue
+            result = self.skills.run(action, max_steps=self.steps - now)
+            t = result.transition
+            planner.observe(t.action, t.success, _gained(t))
+            actions += 1
+            self.tried.add(t.action)
+            if not t.success:
+                fails += 1
+                failures[t.action] += 1
+                blocked_until[t.action] = 10**9 if failures[t.action] >= 3 else self.env.step_count + BLOCK_STEPS
+                if t.action != action:
+                    blocked_until[action] = self.env.step_count + BLOCK_STEPS
+            if learning:
+                pending.append(t)
+                if decision.predicted_ok is not None and decision.predicted_ok != t.success and not t.stochastic:
+                    mispredictions += 1
+                    mispredicted_since += 1
+                if mispredicted_since and len(pending) >= self.spec.learn_every:
+                    self._learn(pending)
+                    pending, mispredicted_since = [], 0
+                    mpc.model = self.model if mpc.model is not None else None
+                    planner.book = self._book() if self.spec.knowledge_in == "prompt" else planner.book
+            elif decision.predicted_ok is not None and decision.predicted_ok != t.success and not t.stochastic:
+                mispredictions += 1
+            facts = self.skills.state() if not self.env.done else facts
+        if learning and pending:
+            self._learn(pending)
+        info = self.env.info
+        return EpisodeResult(
+            world=self.world_name,
+            agent=self.spec.label,
+            episode=index,
+            seed=seed,
+            reward=round(float(info["all_reward"]), 4),
+            achievements=tuple(sorted(self.env.engine.unlocked)),
+            steps=self.env.step_count,
+            actions=actions,
+            failures=fails,
+            predicted_failures=predicted_failures,
+            mispredictions=mispredictions,
+            rules=sum(1 for r in self.rules.rules if r.kind != "aux") if self.rules else 0,
+            learn_seconds=round(self.learn_seconds - learn_before, 3),
+            seconds=round(time.perf_counter() - start, 3),
+            died=bool(info["dead"]),
+        )
+
+    def _experiment(self, facts: list[str], rng: random.Random, blocked: set[str]) -> str | None:
+        """An action on a reachable material that has not been tried in this run."""
+        options = []
+        for f in facts:
+            if f.startswith("reachable(") and f.endswith(")"):
+                thing = f[10:-1]
+                for action in (f"collect({thing})",):
+                    if action not in self.tried and action not in blocked and thing not in ("cow", "zombie", "skeleton", "arrow", "plant", "ripe_plant"):
+                        options.append(action)
+        return rng.choice(sorted(options)) if options else None
+
+    def _explore(self, rng: random.Random) -> None:
+        """Walk toward the edge of the map seen so far (unrecorded moves)."""
+        frontier = self.scene.frontier()
+        moves: Sequence[str] = ()
+        if frontier:
+            cell = rng.choice(frontier[:3])
+            moves = self.scene.path_to(cell) or ()
+        if not moves:
+            moves = [rng.choice(("left", "right", "up", "down"))] * 3
+        for direction in list(moves)[:FRONTIER_STEPS]:
+            if self.env.done or self.env.step_count >= self.steps:
+                break
+            start = self.scene.pos
+            self.skills.primitive(f"move_{direction}")
+            if self.scene.pos == start:
+                break
+
+
+def _gained(t: Transition) -> set[str]:
+    def counts(facts):
+        out = {}
+        for f in facts:
+            if f.startswith("has(") and "," in f:
+                item, _, n = f[4:-1].rpartition(",")
+                if n.isdigit():
+                    out[item] = int(n)
+        return out
+
+    before, after = counts(t.before), counts(t.after)
+    return {i for i, n in after.items() if n > before.get(i, 0)}
+
+
+def run_agent(spec: AgentSpec, world: str, *, episodes: int = 5, steps: int = 1000, seed: int = 0, on_episode=None) -> list[EpisodeResult]:
+    return AgentRun(spec, world, steps=steps, seed=seed).run(episodes, on_episode)
