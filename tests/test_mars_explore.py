@@ -1,0 +1,69 @@
+"""Exploration: the same arguments give the same bytes, and the ground truth predicts its records."""
+
+from __future__ import annotations
+
+import pytest
+
+from walle_asp.consistency import check
+from walle_asp.envs.mars.explore import explore
+from walle_asp.envs.mars.generate import new_world
+from walle_asp.envs.mars.truth import ground_truth
+from walle_asp.envs.mars.world import load_world
+from walle_asp.records import read_transitions
+from walle_asp.rulefile import format_ruleset, gate_text
+
+STEPS = 160
+
+
+@pytest.fixture(scope="module")
+def generated():
+    world, _ = new_world(11, "terrain,survival,task")
+    return world
+
+
+def _check(world, transitions):
+    rules = gate_text(format_ruleset(ground_truth(world, date="2026-01-01")), f"{world.name}.lp")
+    return check([rules], transitions)
+
+
+@pytest.mark.parametrize("name", ["default", "survival_task", "terrain_survival_task"])
+def test_ground_truth_predicts_every_deterministic_transition(name):
+    transitions = explore(name, episodes=1, steps=STEPS, seed=4)
+    report = _check(load_world(name), transitions)
+    assert report.transitions == len(transitions) > 20
+    assert report.accuracy_deterministic == 1.0, report.mispredicted
+    stochastic = {t.id for t in transitions if t.stochastic}
+    assert set(report.mispredicted) <= stochastic
+    kinds = {t.action.split("(")[0] for t in transitions}
+    assert {"collect", "place", "make", "go_to"} <= kinds
+
+
+def test_ground_truth_predicts_a_generated_world(generated):
+    transitions = explore(generated, episodes=1, steps=STEPS, seed=4)
+    report = _check(generated, transitions)
+    assert report.accuracy_deterministic == 1.0, report.mispredicted
+    outcomes = {(t.action.split("(")[0], t.success) for t in transitions}
+    assert {("collect", True), ("collect", False), ("place", False), ("make", False)} <= outcomes
+
+
+def test_the_same_arguments_give_the_same_bytes(cli, tmp_path):
+    first, second = tmp_path / "a.jsonl", tmp_path / "b.jsonl"
+    args = ["explore", "--world", "terrain", "--episodes", "1", "--steps", "90", "--seed", "7"]
+    code, out, _ = cli(*args, "--out", str(first))
+    assert code == 0 and "transitions" in out and "collect" in out
+    code, _, _ = cli(*args, "--out", str(second))
+    assert code == 0
+    assert first.read_bytes() == second.read_bytes()
+    records = read_transitions(first)
+    assert records and all(t.env == "mars" and t.world == "terrain" and t.id.startswith("terrain-s7-e0-t") for t in records)
+    steps = [t.step for t in records]
+    assert steps == sorted(steps) and steps[-1] + records[-1].steps <= 90
+    code, _, _ = cli("explore", "--world", "terrain", "--episodes", "1", "--steps", "90", "--seed", "8", "--out", str(second))
+    assert first.read_bytes() != second.read_bytes(), "another seed explores differently"
+
+
+def test_explore_refuses_bad_arguments(cli, tmp_path):
+    code, _, err = cli("explore", "--world", "nowhere", "--out", str(tmp_path / "x.jsonl"))
+    assert code == 2 and "no such preset or file" in err
+    code, _, err = cli("explore", "--world", "default", "--steps", "0", "--out", str(tmp_path / "x.jsonl"))
+    assert code == 2 and "--episodes and --steps must be at least 1" in err

@@ -1,0 +1,172 @@
+"""Symbolic state, map memory and skills: what the records say, and when they say it."""
+
+from __future__ import annotations
+
+import pytest
+from test_mars_support import fresh, give, put, spawn, stage
+
+from walle_asp.envs.mars.scene import Beliefs, Scene
+from walle_asp.envs.mars.skills import Skills
+from walle_asp.envs.mars.state import facts
+from walle_asp.errors import EnvError
+
+
+def _skills(name="default", **stage_args):
+    env = fresh(name)
+    stage(env, **stage_args)
+    skills = Skills(env, run_seed=5)
+    skills.episode = 2
+    skills.scene.reset()
+    skills.scene.observe(env)
+    return env, skills
+
+
+def test_state_facts_follow_the_vocabulary():
+    env, skills = _skills(vitals=9)
+    put(env, (-1, -1), "table")
+    put(env, (2, 0), "stone")
+    spawn(env, "cow", (1, 0))
+    give(env, wood=2)
+    skills.scene.observe(env)
+    state = facts(env, skills.scene)
+    assert {"has(wood,2)", "has(health,9)", "has(energy,9)", "facing(cow)", "on(grass)", "near(table)", "near(grass)", "sees(cow)"} <= set(state)
+    assert "near(stone)" not in state, "near is the 3x3 square only"
+    assert not any(f.startswith("has(sapling") for f in state), "absent items are not listed"
+    assert {"known(cow)", "known(stone)", "known(table)", "reachable(stone)", "reachable(table)", "reachable(cow)"} <= set(state)
+    assert state == sorted(state)
+    env.player.sleeping = True
+    env.engine.world.daylight = 0.1
+    assert {"sleeping", "night"} <= set(facts(env))
+
+
+def test_facing_the_boundary():
+    env, _ = _skills()
+    env.engine.world.move(env.player, (63, 20))
+    env.player.facing = (1, 0)
+    assert "facing(boundary)" in facts(env)
+
+
+def test_go_to_walks_up_to_a_walkable_target_without_entering_it():
+    env, skills = _skills(ground="sand", radius=5)
+    target = put(env, (0, -3), "grass")
+    skills.scene.observe(env)
+    assert "reachable(grass)" in skills.state()
+    result = skills.run("go_to(grass)")
+    t = result.transition
+    assert t.success and t.action == "go_to(grass)" and result.steps == 2
+    assert "facing(grass)" in t.after and tuple(int(v) for v in env.player.pos) == (target[0], target[1] + 1)
+
+
+def test_go_to_fails_at_once_when_unknown_or_unreachable():
+    env, skills = _skills(ground="grass", radius=5)
+    result = skills.run("go_to(diamond)")
+    assert not result.transition.success and result.steps == 0 and not result.transition.stochastic
+    assert result.transition.feedback == "go_to(diamond): nothing of that kind is known"
+    for offset in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+        put(env, offset, "water")
+    put(env, (3, 0), "stone")
+    skills.scene.observe(env)
+    assert "reachable(stone)" not in skills.state()
+    result = skills.run("go_to(stone)")
+    assert not result.transition.success and result.transition.feedback == "go_to(stone): not reachable over the map seen so far"
+
+
+def test_a_refused_move_marks_the_cell_and_the_plan_goes_around():
+    env, skills = _skills(name="terrain_survival", ground="path", radius=5)
+    put(env, (0, -1), "grass")  # believed walkable, not walkable in this world
+    put(env, (0, -3), "tree")
+    skills.scene.observe(env)
+    result = skills.run("collect(tree)")
+    assert result.transition.success and result.transition.action == "collect(tree)"
+    assert skills.scene.blocked[32, 31], "the grass that refused the move is marked"
+
+
+def test_collect_records_the_state_before_the_final_primitive():
+    env, skills = _skills(radius=5)
+    put(env, (2, 0), "tree")
+    skills.scene.observe(env)
+    result = skills.run("collect(tree)")
+    t = result.transition
+    assert t.id == "default-s5-e2-t0" and t.env == "mars" and t.world == "default" and t.episode == 2
+    assert t.success and "facing(tree)" in t.before and "has(wood,1)" in t.after and "has(wood,1)" not in t.before
+    assert t.steps == result.steps == 2 and t.step == 0 and not t.stochastic
+    assert t.feedback.startswith("I successfully mined tree block in front of me.")
+    assert t.observation.splitlines()[2] == "tree is in front of you."
+    assert skills.run("noop").transition.id == "default-s5-e2-t1"
+
+
+def test_failed_navigation_becomes_a_go_to_record():
+    _, skills = _skills()
+    t = skills.run("collect(diamond)").transition
+    assert t.action == "go_to(diamond)" and not t.success and not t.stochastic
+
+
+def test_place_and_make_act_without_navigation():
+    env, skills = _skills()
+    put(env, (1, 0), "grass")
+    give(env, wood=3)
+    t = skills.run("place(table)").transition
+    assert t.success and t.steps == 1 and "facing(table)" in t.after and "has(wood,1)" in t.after
+    t = skills.run("make(wood_pickaxe)").transition
+    assert t.success and "near(table)" in t.before and "has(wood_pickaxe,1)" in t.after
+    t = skills.run("make(iron_pickaxe)").transition
+    assert not t.success and t.feedback == "I failed to make iron_pickaxe. "
+
+
+def test_sleep_runs_until_woken_and_counts_its_steps():
+    env, skills = _skills(vitals=9)
+    t = skills.run("sleep").transition
+    assert not t.success and t.steps == 1
+    env.player.inventory["energy"] = 8
+    result = skills.run("sleep", max_steps=40)
+    assert result.transition.success and result.steps > 5 and not env.player.sleeping
+    assert "has(energy,9)" in result.transition.after
+
+
+def test_eating_a_plant_needs_it_ripe_and_creatures_are_stochastic():
+    env, skills = _skills()
+    plant = spawn(env, "plant", (1, 0))
+    skills.scene.observe(env)
+    t = skills.run("eat(plant)").transition
+    assert not t.success and "facing(plant)" in t.before and not t.stochastic
+    plant.grown = 40
+    skills.scene.observe(env)
+    t = skills.run("eat(plant)").transition
+    assert t.success and "facing(ripe_plant)" in t.before
+    cow = spawn(env, "cow", (0, 1))
+    cow.health = 1
+    skills.scene.observe(env)
+    t = skills.run("eat(cow)").transition
+    assert t.success and t.stochastic and "facing(cow)" in t.before
+
+
+def test_killing_a_defeatable_creature_is_not_eating_it():
+    env, skills = _skills()
+    zombie = spawn(env, "zombie", (1, 0))
+    zombie.health = 1
+    skills.scene.observe(env)
+    t = skills.run("eat(zombie)").transition
+    assert not t.success and t.feedback.endswith("zombie died. ")
+
+
+def test_bad_actions_are_refused_with_the_expected_form():
+    _, skills = _skills()
+    with pytest.raises(EnvError, match=r"place\(X\) with X one of stone, table, furnace, plant"):
+        skills.run("place(gold)")
+    with pytest.raises(EnvError, match="unknown action 'fly'"):
+        skills.run("fly")
+
+
+def test_beliefs_are_the_callers():
+    env = fresh("default")
+    stage(env, ground="grass", radius=5)
+    put(env, (1, 0), "water")
+    put(env, (2, 0), "tree")
+    scene = Scene(beliefs=Beliefs(walkable={"grass", "water"}, avoid=set()))
+    scene.observe(env)
+    plan = scene.plan("tree")
+    assert plan is not None and plan.moves == ("right",) and plan.positions == ((33, 32),), "into the water, facing the tree"
+    common = Scene()
+    common.observe(env)
+    assert len(common.plan("tree").moves) == 4, "around the water: up, right, right, then turn down"
+    assert common.plan("lava") is None
