@@ -127,9 +127,11 @@ class Planner:
         return out
 
     def _survival(self, view: View) -> Step | None:
-        if view.has("sees(zombie)") and view.count("health") < 9 and "attack(zombie)" not in self._blocked and "attack(zombie)" not in self.book.impossible:
-            if view.has("facing(zombie)") or view.has("reachable(zombie)"):
-                return Step("attack(zombie)", 2, "survive: defend")
+        for enemy in ("zombie", "skeleton"):
+            action = f"attack({enemy})"
+            if view.has(f"sees({enemy})") and view.count("health") < 9 and action not in self._blocked and action not in self.book.impossible:
+                if view.has(f"facing({enemy})") or view.has(f"reachable({enemy})"):
+                    return Step(action, 2, "survive: defend")
         for vital in ("drink", "food"):
             if view.count(vital) <= self.low:
                 step = self._solve(view, f"have({vital},{view.count(vital) + 1})", frozenset(), 0)
@@ -161,13 +163,13 @@ class Planner:
         best = None
         for action, (amount, believed) in sorted(self.book.produces.get(item, {}).items()):
             p = self.chance(action, item, believed)
-            if p < 0.03:
+            if p < believed / 3:
                 continue
             step = self._solve(view, f"do({action})", chain, depth + 1)
             if step is None:
                 continue
             repeats = max(1, -(-(n - view.count(item)) // max(1, amount)))
-            cost = step.cost + (repeats - 1) * 2 + (1 / max(p, 0.05) - 1) * 2
+            cost = step.cost + (repeats - 1) * 2 + (1 / max(p, 0.05) - 1) * 4
             if best is None or cost < best.cost:
                 best = Step(step.action, cost, "")
         return best

@@ -5,8 +5,9 @@ bias that is true in at least one of them is a building block. A body (up to ``m
 literals, conjunctions only of literals that are not already consistent alone) is kept when it is
 true in at least ``min_support`` failures and its precision on this action's transitions (failures
 it is true in over all transitions it is true in) is at least ``min_precision``. An action that
-never succeeded gets the empty body too: the data cannot tell its cause, and the most general
-rule is the one later evidence will refute. Literals with the same coverage are merged into one:
+never succeeded gets the empty body too, once it has failed ``min_unexplained`` times: the data
+cannot tell its cause, and the most general rule is the one later evidence will refute (before
+that, it gets no rule: one failure is too little to condemn an action for good). Literals with the same coverage are merged into one:
 for ``lacks`` the amount every success of the action used up when that is among them (a table
 that costs two diamonds needs two), else the most conservative (the smallest ``k`` of a ``lacks``,
 the largest of a ``holds_at_least``), so that a rule claims as little unseen ground as the data
@@ -84,8 +85,9 @@ def _bits(views: Sequence[StateView], lit: Literal, idx: Sequence[int]) -> int:
 
 
 def _merge_equal(literals: list[Literal], cover: dict[Literal, tuple[int, int]], consumed: dict[str, int]) -> list[Literal]:
-    """One literal per coverage: the amount the action is seen to consume, else the most conservative."""
-    best: dict[tuple[int, int], Literal] = {}
+    """One literal per coverage and subject: for a count, the amount the action is seen to consume,
+    else the most conservative threshold."""
+    best: dict[tuple, Literal] = {}
 
     def better(a: Literal, b: Literal) -> bool:
         if a.family == b.family == "lacks" and a.subject == b.subject:
@@ -98,10 +100,18 @@ def _merge_equal(literals: list[Literal], cover: dict[Literal, tuple[int, int]],
         return a.sort_key < b.sort_key
 
     for lit in literals:
-        key = cover[lit]
+        key = (cover[lit], lit.family, lit.subject)
         if key not in best or better(lit, best[key]):
             best[key] = lit
     return sorted(best.values(), key=lambda lit: lit.sort_key)
+
+
+def _weight(literals: Sequence[Literal], consumed: dict[str, int]) -> int:
+    """The size selection minimises: two per literal, plus one unless every literal is a count the
+    action is seen to use up (an action that uses two diamonds cannot succeed with fewer: of the
+    rules that explain the same failures, that one is the safe guess)."""
+    entailed = all(lit.family == "lacks" and consumed.get(lit.subject) == lit.k for lit in literals)
+    return 2 * len(literals) + (0 if literals and entailed else 1)
 
 
 def _consumed(views: Sequence[StateView], transitions: Sequence[Transition], idx: Sequence[int]) -> dict[str, int]:
@@ -147,13 +157,16 @@ def failure_candidates(
         ok_mask = sum(1 << p for p, i in enumerate(idx) if transitions[i].success)
         found: list[tuple[tuple[Literal, ...], int]] = []
         if ok_mask == 0:
+            if len(fail_pos) < bias.min_unexplained:
+                continue
             found.append(((), fail_mask))
         lits = candidate_literals(views, [idx[p] for p in fail_pos], bias, items)
         cover = {}
         for lit in lits:
             bits = _bits(views, lit, idx)
             cover[lit] = (bits & fail_mask, bits & ok_mask)
-        lits = [lit for lit in _merge_equal(lits, cover, _consumed(views, transitions, idx)) if cover[lit][0].bit_count() >= bias.min_support]
+        consumed = _consumed(views, transitions, idx)
+        lits = [lit for lit in _merge_equal(lits, cover, consumed) if cover[lit][0].bit_count() >= bias.min_support]
 
         def precise(pos: int, neg: int) -> bool:
             p, n = pos.bit_count(), neg.bit_count()
@@ -173,7 +186,7 @@ def failure_candidates(
                     pos, neg = pa & cover[b][0], na & cover[b][1]
                     if pos and precise(pos, neg):
                         found.append((tuple(sorted((a, b), key=lambda lit: lit.sort_key)), pos))
-        found.sort(key=lambda f: (-f[1].bit_count(), len(f[0]), [lit.sort_key for lit in f[0]]))
+        found.sort(key=lambda f: (-f[1].bit_count(), _weight(f[0], consumed), [lit.sort_key for lit in f[0]]))
         argument = _argument(action) if bias.lift else None
         for literals, pos in found[: bias.max_candidates_per_action]:
             variants = [None]
@@ -191,5 +204,5 @@ def failure_candidates(
                     gloss=_gloss(action, literals, lift),
                     provenance=Provenance(learner=learner, support=pos.bit_count()),
                 )
-                out.append(Candidate(rule, len(literals), pos.bit_count()))
+                out.append(Candidate(rule, _weight(literals, consumed), pos.bit_count()))
     return out

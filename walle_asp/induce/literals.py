@@ -11,7 +11,9 @@ A literal whose fluent names the argument of a unary action (``go_to(tree)`` and
 ``reachable(tree)``) can be *lifted*: ``occurs(T,go_to(X)), not holds(T,reachable(X))``.
 
 :class:`ModeBias` declares what is allowed; its defaults are generic (every fluent name seen,
-every item seen, thresholds 1..max_count). ``passive_actions`` name the actions that change no
+every item seen, thresholds 1..max_count). ``min_unexplained``: an action never seen to succeed gets rules only once it has failed this many
+times (before, any body would be a guess, and the most general one, "always fails", would keep an
+agent from ever trying it again). ``passive_actions`` name the actions that change no
 inventory on purpose: an item that changes during them drifts on its own (vitals that time wears
 down), and the effect inducer only gives it chance rules. Per-environment bias can come from a YAML file with the
 same fields.
@@ -40,6 +42,7 @@ class ModeBias(BaseModel):
     excluded_fluent_names: tuple[str, ...] = ("known",)
     lift: bool = True
     min_support: int = 1
+    min_unexplained: int = 3
     passive_actions: tuple[str, ...] = ("go_to", "move", "noop")
     max_candidates_per_action: int = 60
 
