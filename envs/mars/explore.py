@@ -27,9 +27,11 @@ from collections import Counter
 
 from walle_asp.records import Transition
 
+from .engine import DIRECTIONS
 from .env import MarsEnv
 from .scene import Beliefs, Scene
 from .skills import CREATURES, Skills
+from .state import facing_of
 from .world import MAKEABLE, MATERIALS, PLACEABLE, World, load_world
 
 log = logging.getLogger(__name__)
@@ -40,6 +42,12 @@ PURSUE = 0.65
 GOAL_PATIENCE = 40
 """Choices spent on one goal before another is drawn."""
 FRONTIER_STEPS = 8
+CHASE = 6
+"""Creatures farther than this many moves are not chased: they move while the player walks."""
+COOLDOWN = 40
+"""Steps during which a target a navigation failed to reach is not chosen again."""
+SWORDS = ("wood_sword", "stone_sword", "iron_sword")
+EVADE = "evade"
 EXPLORE = "explore"
 """What the goal planner answers when what it needs is not on the map seen so far."""
 RESERVE = 4
@@ -88,12 +96,16 @@ class Explorer:
         self.rng = random.Random(episode_seed(self.seed, episode))
         self.skills.begin_episode(episode_seed(self.seed, episode), episode)
         self.used = 0
+        self.cooling: dict[str, int] = {}
         self.goal: tuple | None = None
         self.goal_age = 0
         while not self.env.done and self.left() > RESERVE:
             action = self._choose()
             if action == EXPLORE:
                 self._explore_frontier()
+                continue
+            if action == EVADE:
+                self._evade()
                 continue
             if action is None or not self._affordable(action):
                 self._wander()
@@ -103,8 +115,14 @@ class Explorer:
             t = result.transition
             self.transitions.append(t)
             self.seen[(t.action, t.success)] += 1
+            if t.action.startswith("go_to(") and not t.success and t.stochastic:
+                self.cooling[t.action[len("go_to("):-1]] = self.used + COOLDOWN
             if result.steps == 0 and not t.success:
                 self._wander()
+
+    def _reachable(self) -> set[str]:
+        """What the map memory can reach, less the targets a navigation just failed to reach."""
+        return {x for x in self.scene.reachable() if self.cooling.get(x, 0) <= self.used}
 
     def left(self) -> int:
         return self.steps - self.used
@@ -141,8 +159,6 @@ class Explorer:
                 break
 
     def _safe_move(self, direction: str) -> bool:
-        from .engine import DIRECTIONS
-
         dx, dy = DIRECTIONS[direction]
         x, y = self.scene.pos[0] + dx, self.scene.pos[1] + dy
         material, _ = self.env.engine.world[(x, y)]
@@ -156,6 +172,8 @@ class Explorer:
             length = self.skills.plan_length(_nav_target(action, self.scene))
             if length is None:
                 return self.left() > RESERVE + 1
+            if target in CREATURES and length > CHASE:
+                return False
             extra = 14 if action.split("(")[0] in ("attack", "eat") and target in CREATURES else 3
             return 3 * length + extra < self.left() - RESERVE
         return self.left() > RESERVE + 1
@@ -176,10 +194,16 @@ class Explorer:
 
     def _survival(self) -> str | None:
         inv = self.env.player.inventory
-        reachable = self.scene.reachable()
+        reachable = self._reachable()
         for kind in self._threats_close():
+            spec = self.world.npc_objects[kind]
+            if spec.eatable and spec.eat_health_damage_func < 0 and not spec.arrowable:
+                return EVADE  # killing it would hurt too, and it does not shoot
             if kind in reachable:
                 return f"attack({kind})"
+        sword = self._sword_now()
+        if sword is not None:
+            return f"make({sword})"
         if inv["drink"] <= 4:
             for material in self._drink_sources():
                 if material in reachable:
@@ -192,6 +216,34 @@ class Explorer:
         if inv["energy"] <= 3 and not (set(self.scene.visible.values()) & {"zombie", "skeleton"}):
             return "sleep"
         return None
+
+    def _sword_now(self) -> str | None:
+        """A sword better than the best held that can be made right here, right now."""
+        inv = self.env.player.inventory
+        near = set(self.env.engine.world.nearby(self.env.player.pos, 1)[0])
+        best = max((i for i, sword in enumerate(SWORDS) if inv.get(sword, 0) > 0), default=-1)
+        for sword in reversed(SWORDS[best + 1:]):
+            rule = self.world.make.get(sword)
+            if rule and all(s in near for s in rule.nearby) and all(inv.get(i, 0) >= n for i, n in rule.uses.items()):
+                return sword
+        return None
+
+    def _evade(self) -> None:
+        """Step (unrecorded) away from the closest threat, never into a material to avoid."""
+        threats = [(x, y) for (x, y), kind in self.scene.visible.items() if kind in self._threats_close()]
+        if not threats:
+            return
+        px, py = self.scene.pos
+        tx, ty = min(threats, key=lambda c: abs(c[0] - px) + abs(c[1] - py))
+        options = sorted(DIRECTIONS, key=lambda d: -(abs(px + DIRECTIONS[d][0] - tx) + abs(py + DIRECTIONS[d][1] - ty)))
+        for direction in options[:2]:
+            if self._safe_move(direction):
+                for _ in range(3):
+                    if self.env.done or self.left() <= RESERVE or not self._safe_move(direction):
+                        return
+                    self.skills.primitive(f"move_{direction}")
+                    self.used += 1
+                return
 
     def _threats_close(self) -> list[str]:
         """Creatures close enough to hurt: melee within 3 cells, arrows within 5 (per ``npc_objects``)."""
@@ -226,7 +278,7 @@ class Explorer:
         return sorted(out)
 
     def _probe(self) -> str:
-        reachable = sorted(self.scene.reachable())
+        reachable = sorted(self._reachable())
         known = sorted(self.scene.known)
         seen_kinds = sorted(set(self.scene.visible.values()))
         options: list[tuple[str, float]] = []
@@ -300,7 +352,7 @@ class Explorer:
     def _next_item(self, item: str, amount: int, depth: int, visiting: frozenset) -> str | None:
         if self._have(item) >= amount:
             return None
-        reachable = self.scene.reachable()
+        reachable = self._reachable()
         providers = [m for m, r in self.world.collect.items() if item in r.receive]
         providers.sort(key=lambda m: (m not in reachable, isinstance(self.world.collect[m].receive[item], int) is False, m))
         for material in providers:
@@ -330,7 +382,7 @@ class Explorer:
             return f"make({tool})"
         station = missing[0]
         others = [s for s in rule.nearby if s != station and s in near]
-        if station in self.scene.reachable() and not others:
+        if station in self._reachable() and not others:
             return f"go_to({station})"
         if station in self.world.place:
             return self._next_place(station, depth + 1, visiting)
@@ -341,11 +393,9 @@ class Explorer:
         for item, amount in rule.uses.items():
             if self._have(item) < amount:
                 return self._next(("item", item, amount), depth + 1, visiting)
-        from .state import facing_of
-
         if facing_of(self.env) in rule.where:
             return f"place({thing})"
-        reachable = self.scene.reachable()
+        reachable = self._reachable()
         for material in rule.where:
             if material in reachable:
                 return f"go_to({material})"

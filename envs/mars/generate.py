@@ -15,6 +15,9 @@ A draw is kept only if :func:`check_world` passes, else the generator draws agai
 check is SEMANTICS §9's: an energy balance, an AND/OR tech tree in which every listed achievement
 is derivable from requirement-free roots, reachability of every terrain key from the spawn over
 safe ground (or ground made safe by mining or by placing stone), and an item budget on a sample map.
+Generated worlds must also pass :func:`check_playable` (ours, not Mars's): drink is available with
+no requirement and a table can be placed before any tool is made, so that short episodes see every
+kind of action succeed. Mars's own worlds are not held to it.
 """
 
 from __future__ import annotations
@@ -97,6 +100,8 @@ class Rules:
     achievements: tuple[str, ...]
     npc_values: tuple[tuple[int, int, int, int, int], ...]
     drink_values: tuple[tuple[int, int, int], ...]
+    drink_gain: dict[str, int]
+    """Per minable material, the drink it gives at once (receive plus drink effect)."""
 
     @classmethod
     def of(cls, world: World) -> "Rules":
@@ -112,6 +117,7 @@ class Rules:
             achievements=tuple(world.achievements),
             npc_values=tuple((n.closable_health_damage_func, n.eat_health_damage_func, n.arrow_damage_func, n.inc_food_func, n.inc_thirst_func) for n in world.npc_objects.values()),
             drink_values=tuple((d.inc_drink_func, d.inc_damage_func, d.inc_food_func) for d in world.drink.values()),
+            drink_gain={m: r.fixed.get("drink", 0) + (world.drink[m].inc_drink_func if m in world.drink else 0) for m, r in world.collect.items()},
         )
 
     @classmethod
@@ -130,7 +136,14 @@ class Rules:
             achievements=tuple(data["achievements"]),
             npc_values=tuple((n["closable_health_damage_func"], n["eat_health_damage_func"], n["arrow_damage_func"], n["inc_food_func"], n["inc_thirst_func"]) for n in data["npc_objects"].values()),
             drink_values=tuple((d["inc_drink_func"], d["inc_damage_func"], d["inc_food_func"]) for d in (data.get("drink") or {}).values()),
+            drink_gain={m: _raw_drink_gain(data, m, r) for m, r in data["collect"].items()},
         )
+
+
+def _raw_drink_gain(data: dict, material: str, rule: dict) -> int:
+    amount = (rule.get("receive") or {}).get("drink", 0)
+    effect = (data.get("drink") or {}).get(material)
+    return (amount if isinstance(amount, int) else 0) + (effect["inc_drink_func"] if effect else 0)
 
 
 def _view(world: World | Rules) -> Rules:
@@ -247,6 +260,22 @@ def check_reachability(world: World | Rules) -> list[str]:
         for material in dict.fromkeys(route):
             if not _safe(rules, material) and not _made_safe(rules, material, key):
                 problems.append(f"reachability: {key} lies beyond {material}, which is unsafe and cannot be mined or bridged")
+    return problems
+
+
+def check_playable(world: World | Rules) -> list[str]:
+    """Our addition to Mars's check, for generated worlds: an early game exists.
+
+    Some material gives drink when mined with no tool or item, and a table can be placed before
+    any tool is made, so that a few hundred steps can see every kind of action succeed.
+    """
+    rules = _view(world)
+    problems = []
+    if not any(gain > 0 and not rules.collect[m][0] for m, gain in rules.drink_gain.items()):
+        problems.append("playable: no material gives drink without a requirement")
+    before_tools = derivable(rules, exclude=frozenset(f"make_{t}" for t in rules.make))
+    if rules.place.get("table") and "place_table" not in before_tools:
+        problems.append("playable: a table cannot be placed before some tool is made")
     return problems
 
 
@@ -408,21 +437,25 @@ def _draw(seed: int, changes: tuple[str, ...], attempt: int) -> dict:
 
 
 def new_world(seed: int, changes: str | tuple[str, ...] = CHANGES) -> tuple[World, GenerationReport]:
-    """A new world for ``seed`` and ``changes`` that passes :func:`check_world` (with a budget)."""
+    """A new world for ``seed`` and ``changes`` that passes :func:`check_world` (with a budget)
+    and :func:`check_playable`."""
     changes = parse_changes(changes)
     name = f"generated_s{seed}_{'_'.join(changes)}"
     last: CheckResult | None = None
     for attempt in range(1, MAX_ATTEMPTS + 1):
         data = _draw(seed, changes, attempt)
-        quick = check_world(Rules.of_data(data))
-        if not quick.ok:
-            last = quick
+        view = Rules.of_data(data)
+        quick = check_world(view)
+        extra = check_playable(view)
+        if not quick.ok or extra:
+            last = CheckResult(ok=False, problems=quick.problems + tuple(extra))
             continue
         text = yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=120)
         world = parse_world(text, name, label=f"{name}.yaml", source=f"generated:seed={seed},changes={','.join(changes)}")
         quick = check_world(world)
-        if not quick.ok:
-            last = quick
+        extra = check_playable(world)
+        if not quick.ok or extra:
+            last = CheckResult(ok=False, problems=quick.problems + tuple(extra))
             continue
         result = check_world(world, sample_counts(world))
         if result.ok:

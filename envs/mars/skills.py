@@ -47,7 +47,6 @@ from .world import MATERIALS, MAKEABLE, PLACEABLE
 log = logging.getLogger(__name__)
 
 MAX_HITS = 12
-MAX_REPLANS = 8
 MAX_WAITS = 3
 CREATURES = ("cow", "zombie", "skeleton")
 EATABLE_TARGETS = CREATURES + ("plant",)
@@ -120,6 +119,8 @@ class Skills:
         """Run ``action`` (a term string) using at most ``max_steps`` primitive steps."""
         if self.env.done:
             raise EnvError("the episode is over; call begin_episode()")
+        if max_steps is not None and max_steps < 1:
+            raise EnvError(f"{action}: max_steps must be at least 1, got {max_steps}")
         name, arg = _parse_action(action)
         self._steps = 0
         self._reward = 0.0
@@ -153,8 +154,6 @@ class Skills:
 
     def _single(self, term: str, primitive: str):
         before, observation = self._snapshot()
-        if self._left() <= 0:
-            return before, observation, term, False, "no steps left", False
         info = self.primitive(primitive)
         outcome = info["outcome"]
         if outcome.kind == "asleep":
@@ -193,16 +192,22 @@ class Skills:
 
     def _do_go_to(self, target: str):
         before, observation = self._snapshot()
-        nav = self._navigate(target)
+        nav = self._navigate(target, keep=0)
         feedback = f"go_to({target}): {nav.reason}"
         return before, observation, f"go_to({target})", nav.ok, feedback, (not nav.ok) and nav.stochastic
 
+    def _reached(self, start, start_obs, target: str, nav: _Nav):
+        """The go_to record of a skill that could not go on after navigating (None if it can)."""
+        if not nav.ok:
+            return start, start_obs, f"go_to({target})", False, f"go_to({target}): {nav.reason}", nav.stochastic
+        if self.env.done:
+            return start, start_obs, f"go_to({target})", True, f"go_to({target}): {nav.reason}; the episode ended", False
+        return None
+
     def _mine(self, term: str, material: str):
         start, start_obs = self._snapshot()
-        nav = self._navigate(material)
-        if not nav.ok:
-            return start, start_obs, f"go_to({material})", False, f"go_to({material}): {nav.reason}", nav.stochastic
-        return self._single(term, "do")
+        stopped = self._reached(start, start_obs, material, self._navigate(material))
+        return stopped or self._single(term, "do")
 
     def _do_collect(self, material: str):
         return self._mine(f"collect({material})", material)
@@ -214,13 +219,13 @@ class Skills:
         if target == "plant":
             aim = "ripe_plant" if "ripe_plant" in self.scene.reachable() else "plant"
             start, start_obs = self._snapshot()
-            nav = self._navigate(aim)
-            if not nav.ok:
-                return start, start_obs, f"go_to({aim})", False, f"go_to({aim}): {nav.reason}", nav.stochastic
+            stopped = self._reached(start, start_obs, aim, self._navigate(aim))
+            if stopped:
+                return stopped
             before, observation = self._snapshot()
-            info = self.primitive("do") if self._left() > 0 else None
-            ate = bool(info and info["outcome"].kind == "do_object" and info["outcome"].ate)
-            return before, observation, "eat(plant)", ate, info["event"] if info else "no steps left", False
+            info = self.primitive("do")
+            ate = info["outcome"].kind == "do_object" and info["outcome"].ate
+            return before, observation, "eat(plant)", ate, info["event"], False
         return self._hit(f"eat({target})", target, need_eatable=True)
 
     def _do_attack(self, target: str):
@@ -228,9 +233,9 @@ class Skills:
 
     def _hit(self, term: str, target: str, need_eatable: bool):
         start, start_obs = self._snapshot()
-        nav = self._navigate(target)
-        if not nav.ok:
-            return start, start_obs, f"go_to({target})", False, f"go_to({target}): {nav.reason}", nav.stochastic
+        stopped = self._reached(start, start_obs, target, self._navigate(target))
+        if stopped:
+            return stopped
         before, observation = self._snapshot()
         hits_allowed = MAX_HITS if target in CREATURES else 1
         feedback = ""
@@ -261,55 +266,39 @@ class Skills:
         plan = self.scene.plan(target)
         return None if plan is None else len(plan.moves)
 
-    def _navigate(self, target: str) -> _Nav:
+    def _navigate(self, target: str, keep: int = 1) -> _Nav:
+        """Follow the current best plan, replanning after every move (the map memory grows).
+
+        ``keep`` steps of the budget are left for what the skill does once there.
+        """
         if state_facts.facing_of(self.env) == target:
             return _Nav(True, "already facing it", False)
         plan = self.scene.plan(target)
         if plan is None:
             reason = "nothing of that kind is known" if target not in self.scene.known else "not reachable over the map seen so far"
             return _Nav(False, reason, False)
-        limit = min(self._left(), 3 * len(plan.moves) + 20)
-        used = 0
-        replans = 0
-        first = True
+        limit = min(self._left() - keep, 3 * len(plan.moves) + 20)
+        used = waits = 0
         while True:
-            for move, expected in zip(plan.moves, plan.positions):
-                if self.env.done:
-                    return _Nav(False, "the episode ended", True)
-                if used >= limit:
-                    return _Nav(False, f"gave up after {used} moves", True)
-                info = self.primitive(f"move_{move}")
-                used += 1
-                if info["outcome"].kind == "asleep":
-                    return _Nav(False, "I am sleeping", not first)
-                first = False
-                if self.scene.pos != expected or not self._still_there(plan):
-                    break
-            else:
-                if state_facts.facing_of(self.env) == target:
-                    return _Nav(True, f"reached in {used} moves", False)
-            if self.env.done:
-                return _Nav(False, "the episode ended", True)
             if state_facts.facing_of(self.env) == target:
                 return _Nav(True, f"reached in {used} moves", False)
-            replans += 1
-            plan = self.scene.plan(target)
-            waits = 0
-            while plan is None and waits < MAX_WAITS and self.scene.visible and not self.env.done and used < limit:
-                self.primitive("noop")  # a creature may stand in the way or on the target: let it move
-                used += 1
-                waits += 1
-                plan = self.scene.plan(target)
-            if plan is None:
+            if self.env.done:
+                return _Nav(False, "the episode ended", True)
+            if used >= limit:
+                return _Nav(False, f"gave up after {used} moves", True)
+            if plan is None or not plan.moves:
+                if waits < MAX_WAITS and self.scene.visible:
+                    self.primitive("noop")  # a creature may stand in the way or on the target: let it move
+                    used += 1
+                    waits += 1
+                    plan = self.scene.plan(target)
+                    continue
                 return _Nav(False, f"no path left after {used} moves", True)
-            if replans > MAX_REPLANS:
-                return _Nav(False, f"gave up after {replans} replans", True)
-
-    def _still_there(self, plan) -> bool:
-        content = self.scene.objects.get(plan.cell)
-        if plan.target in CREATURE_KINDS:
-            return content == plan.target
-        return content is None and self.scene._label(int(self.scene.material[plan.cell])) == plan.target
+            info = self.primitive(f"move_{plan.moves[0]}")
+            used += 1
+            if info["outcome"].kind == "asleep":
+                return _Nav(False, "I am sleeping", used > 1)
+            plan = self.scene.plan(target)
 
 
 def _parse_action(action: str) -> tuple[str, str | None]:
