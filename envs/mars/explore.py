@@ -139,8 +139,11 @@ class Explorer:
         for _ in range(WANDER_STEPS):
             if self.env.done or self.left() <= RESERVE or not self._safe_move(direction):
                 break
+            start = self.scene.pos
             self.skills.primitive(f"move_{direction}")
             self.used += 1
+            if self.scene.pos == start:
+                break
 
     def _explore_frontier(self) -> None:
         """Walk (unrecorded) toward one of the nearest cells at the edge of the seen map."""
@@ -159,10 +162,11 @@ class Explorer:
                 break
 
     def _safe_move(self, direction: str) -> bool:
+        """The cell that way is on the map, free of creatures, and not of a material to avoid."""
         dx, dy = DIRECTIONS[direction]
         x, y = self.scene.pos[0] + dx, self.scene.pos[1] + dy
-        material, _ = self.env.engine.world[(x, y)]
-        return material is not None and material not in self.beliefs.avoid
+        material, obj = self.env.engine.world[(x, y)]
+        return material is not None and obj is None and material not in self.beliefs.avoid
 
     def _affordable(self, action: str) -> bool:
         target = _target_of(action)
@@ -197,7 +201,7 @@ class Explorer:
         reachable = self._reachable()
         for kind in self._threats_close():
             spec = self.world.npc_objects[kind]
-            if spec.eatable and spec.eat_health_damage_func < 0 and not spec.arrowable:
+            if spec.eatable and spec.eat_health_damage_func < 0 and not spec.arrowable and self._evade_direction():
                 return EVADE  # killing it would hurt too, and it does not shoot
             if kind in reachable:
                 return f"attack({kind})"
@@ -228,21 +232,33 @@ class Explorer:
                 return sword
         return None
 
-    def _evade(self) -> None:
-        """Step (unrecorded) away from the closest threat, never into a material to avoid."""
-        threats = [(x, y) for (x, y), kind in self.scene.visible.items() if kind in self._threats_close()]
+    def _evade_direction(self) -> str | None:
+        """The move that gets farthest from the closest threat onto a cell believed enterable."""
+        threats = [cell for cell, kind in self.scene.visible.items() if kind in self._threats_close()]
         if not threats:
-            return
+            return None
         px, py = self.scene.pos
-        tx, ty = min(threats, key=lambda c: abs(c[0] - px) + abs(c[1] - py))
-        options = sorted(DIRECTIONS, key=lambda d: -(abs(px + DIRECTIONS[d][0] - tx) + abs(py + DIRECTIONS[d][1] - ty)))
-        for direction in options[:2]:
-            if self._safe_move(direction):
-                for _ in range(3):
-                    if self.env.done or self.left() <= RESERVE or not self._safe_move(direction):
-                        return
-                    self.skills.primitive(f"move_{direction}")
-                    self.used += 1
+        tx, ty = min(threats, key=lambda c: (abs(c[0] - px) + abs(c[1] - py), c))
+        enter = self.scene.enterable()
+        best = None
+        for direction, (dx, dy) in DIRECTIONS.items():
+            cell = (px + dx, py + dy)
+            if self.scene.inside(cell) and enter[cell] and self._safe_move(direction):
+                gain = abs(cell[0] - tx) + abs(cell[1] - ty)
+                if best is None or gain > best[0]:
+                    best = (gain, direction)
+        return best[1] if best and best[0] > abs(px - tx) + abs(py - ty) else None
+
+    def _evade(self) -> None:
+        """Step (unrecorded) away from the closest threat, a few cells while the way is free."""
+        direction = self._evade_direction()
+        for _ in range(3):
+            if direction is None or self.env.done or self.left() <= RESERVE or not self._safe_move(direction):
+                return
+            start = self.scene.pos
+            self.skills.primitive(f"move_{direction}")
+            self.used += 1
+            if self.scene.pos == start:
                 return
 
     def _threats_close(self) -> list[str]:

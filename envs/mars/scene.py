@@ -221,12 +221,12 @@ class Scene:
             dx, dy = DIRECTIONS[name]
             faced = _shift(content, -dx, -dy, fill=-1)
             for code in np.unique(faced[cost >= 0]):
-                label = self._label(int(code))
+                label = self.label(int(code))
                 if label is not None:
                     found.add(label)
         return found
 
-    def _label(self, code: int) -> str | None:
+    def label(self, code: int) -> str | None:
         if code < 0:
             return None
         if code >= 100:
@@ -263,7 +263,7 @@ class Scene:
         goal = (x + dx, y + dy)
         if total == 0:
             return Plan(target, (), goal)
-        via_turn = dist[x, y] >= 0 and dist[x, y] + 1 == total and self._in(goal) and self.turnable()[goal]
+        via_turn = dist[x, y] >= 0 and dist[x, y] + 1 == total and self.inside(goal) and self.turnable()[goal]
         stand = (x, y) if via_turn else (x - dx, y - dy)
         moves = self._path_to(dist, stand) + (name,)
         positions = []
@@ -278,7 +278,7 @@ class Scene:
     def path_to(self, cell: tuple[int, int]) -> tuple[str, ...] | None:
         """Moves that walk to ``cell`` over enterable cells (None if it cannot be reached)."""
         dist = self.distances()
-        if not self._in(cell) or dist[cell] < 0:
+        if not self.inside(cell) or dist[cell] < 0:
             return None
         return self._path_to(dist, cell)
 
@@ -292,7 +292,7 @@ class Scene:
         cells = np.argwhere((dist > 0) & unseen_next)
         return sorted(((int(x), int(y)) for x, y in cells), key=lambda c: (int(dist[c]), c))
 
-    def _in(self, cell) -> bool:
+    def inside(self, cell) -> bool:
         return 0 <= cell[0] < self.area[0] and 0 <= cell[1] < self.area[1]
 
     def _path_to(self, dist: np.ndarray, cell: tuple[int, int]) -> tuple[str, ...]:
@@ -302,7 +302,7 @@ class Scene:
             for name in MOVE_ORDER:
                 dx, dy = DIRECTIONS[name]
                 px, py = x - dx, y - dy
-                if self._in((px, py)) and dist[px, py] == dist[x, y] - 1:
+                if self.inside((px, py)) and dist[px, py] == dist[x, y] - 1:
                     moves.append(name)
                     x, y = px, py
                     break
