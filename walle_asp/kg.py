@@ -120,7 +120,7 @@ class KnowledgeGraph:
         colours = {"requires": "tab:red", "needs_nearby": "tab:orange", "consumes": "tab:purple", "produces": "tab:green", "collected_from": "tab:blue"}
         g = self.graph
         fig, ax = plt.subplots(figsize=(14, 10))
-        pos = nx.kamada_kawai_layout(nx.Graph(g)) if len(g) > 1 else {n: (0, 0) for n in g}
+        pos = nx.spring_layout(nx.Graph(g), seed=0, k=1.5 / max(1, len(g)) ** 0.5) if len(g) > 1 else {n: (0, 0) for n in g}
         actions = [n for n, d in g.nodes(data=True) if d.get("role") == "action"]
         things = [n for n in g if n not in set(actions)]
         nx.draw_networkx_nodes(g, pos, nodelist=actions, node_color="#dde7f5", node_shape="s", node_size=900, ax=ax)

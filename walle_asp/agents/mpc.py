@@ -33,12 +33,12 @@ class MPC:
     rounds: int = 4
     lookahead: int = 1
 
-    def decide(self, facts: list[str], unlocked: Iterable[str], blocked: set[str]) -> Decision:
+    def decide(self, facts: list[str], unlocked: Iterable[str], blocked: set[str], hurt: bool = False) -> Decision:
         unlocked = set(unlocked)
         feedback: list[str] = []
         rejected: set[str] = set()
         for round_ in range(1, self.rounds + 1):
-            step = self.planner.propose(facts, unlocked, blocked | rejected)
+            step = self.planner.propose(facts, unlocked, blocked | rejected, hurt)
             if step is None:
                 return Decision(EXPLORE, "nothing in reach", round_, feedback)
             if step.action == EXPLORE or self.model is None:

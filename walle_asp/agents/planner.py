@@ -90,11 +90,13 @@ class Planner:
         tries, gains = self.tries.get((action, item), (0, 0))
         return (gains + 2 * believed) / (tries + 2)
 
-    def propose(self, facts: Iterable[str], unlocked: Iterable[str], blocked: set[str] = frozenset()) -> Step | None:
-        """The first action of the cheapest plan toward a goal, or ``explore`` when none is in reach."""
+    def propose(self, facts: Iterable[str], unlocked: Iterable[str], blocked: set[str] = frozenset(), hurt: bool = False) -> Step | None:
+        """The first action of the cheapest plan toward a goal, or ``explore`` when none is in reach.
+        ``hurt``: health dropped since the last decision, so a creature in view is fought first."""
         self._facts = frozenset(facts)
         self._judged: dict[str, bool] = {}
         view = View.of(self._facts)
+        self._hurt = hurt
         self._blocked = set(blocked)
         survival = self._survival(view)
         if survival is not None:
@@ -127,7 +129,8 @@ class Planner:
         return out
 
     def _survival(self, view: View) -> Step | None:
-        for enemy in ("zombie", "skeleton"):
+        enemies = ("zombie", "skeleton") + (CREATURES if self._hurt else ())
+        for enemy in enemies:
             action = f"attack({enemy})"
             if view.has(f"sees({enemy})") and view.count("health") < 9 and action not in self._blocked and action not in self.book.impossible:
                 if view.has(f"facing({enemy})") or view.has(f"reachable({enemy})"):

@@ -28,6 +28,7 @@ from collections.abc import Callable, Sequence
 from pydantic import BaseModel, ConfigDict, Field
 
 from ..align import AlignConfig, Aligner
+from ..errors import EnvError
 from ..kg import KnowledgeGraph, build
 from ..records import RuleFileHeader, RuleSet, Transition
 from ..worldmodel import WorldModel
@@ -190,10 +191,13 @@ class AgentRun:
         pending: list[Transition] = []
         mispredicted_since = 0
         actions = fails = predicted_failures = mispredictions = 0
+        last_health = _count(facts, "health")
         while not self.env.done and self.env.step_count < self.steps:
             now = self.env.step_count
             blocked = {a for a, until in blocked_until.items() if until > now}
-            decision = mpc.decide(facts, self.env.engine.unlocked, blocked)
+            health = _count(facts, "health")
+            decision = mpc.decide(facts, self.env.engine.unlocked, blocked, hurt=health < last_health)
+            last_health = health
             predicted_failures += len(decision.feedback)
             action = decision.action
             if action == EXPLORE:
@@ -202,7 +206,12 @@ class AgentRun:
                     self._explore(rng)
                     facts = self.skills.state()
                     continue
-            result = self.skills.run(action, max_steps=self.steps - now)
+            try:
+                result = self.skills.run(action, max_steps=self.steps - now)
+            except EnvError:
+                if self.env.done:
+                    break
+                raise
             t = result.transition
             planner.observe(t.action, t.success, _gained(t))
             actions += 1
@@ -274,6 +283,14 @@ class AgentRun:
             self.skills.primitive(f"move_{direction}")
             if self.scene.pos == start:
                 break
+
+
+def _count(facts: Sequence[str], item: str) -> int:
+    prefix = f"has({item},"
+    for f in facts:
+        if f.startswith(prefix):
+            return int(f[len(prefix):-1])
+    return 0
 
 
 def _gained(t: Transition) -> set[str]:

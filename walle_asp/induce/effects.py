@@ -1,6 +1,7 @@
 """Effect rules: what a successful action gains, loses, starts and ends.
 
-For each ground action, over its successful transitions that are not stochastic:
+For each ground action, over its successful transitions (a stochastic outcome, such as a kill of
+a creature that might have fled, still has the effects of a success):
 
 * an inventory change (``gained(I,N)``, ``lost(I,N)``) seen after every one of them is an effect
   rule; seen after only some, it gets a guard when a count of the same item separates exactly the
@@ -76,7 +77,7 @@ def _drifting(rows_by_action: dict[str, list[tuple[StateView, StateView]]], pass
 def effect_candidates(transitions: Sequence[Transition], bias: ModeBias = ModeBias(), *, learner: str = "symbolic") -> list[Candidate]:
     rows_by_action: dict[str, list[tuple[StateView, StateView]]] = defaultdict(list)
     for t in transitions:
-        if t.success and t.after and (not t.stochastic or t.action_name in bias.passive_actions):
+        if t.success and t.after:
             after = view_of(Transition(id=t.id, before=t.after, action=t.action, success=True))
             rows_by_action[t.action].append((view_of(t), after))
     drifting = _drifting(rows_by_action, bias.passive_actions)

@@ -1,0 +1,95 @@
+"""The alignment loop on a small hidden world: prior rules refuted, missing rules learnt, cover rate."""
+
+import random
+
+import pytest
+
+from walle_asp.align import AlignConfig, Aligner, align, cover_rate
+from walle_asp.consistency import check
+from walle_asp.records import Transition
+from walle_asp.rulefile import gate_text
+
+PRIOR = gate_text("""
+% r_cs_table_wood: a table needs 2 wood (common sense; wrong in this world)
+fails(r_cs_table_wood, T) :- occurs(T, place(table)), count(T, wood, N), N < 2.
+% r_cs_pickaxe_table: a pickaxe needs a table nearby (right)
+fails(r_cs_pickaxe_table, T) :- occurs(T, make(wood_pickaxe)), not holds(T, near(table)).
+""", "prior.lp")
+
+
+def world(state: dict, near: set, action: str) -> bool:
+    """The hidden rules: a table costs 2 diamonds; a tree needs an iron pickaxe; a pickaxe needs a table."""
+    if action == "place(table)":
+        return state.get("diamond", 0) >= 2
+    if action == "collect(tree)":
+        return state.get("iron_pickaxe", 0) >= 1
+    if action == "make(wood_pickaxe)":
+        return "table" in near and state.get("wood", 0) >= 1
+    return True
+
+
+def episode(rng: random.Random, e: int, n: int = 60) -> list[Transition]:
+    out = []
+    for i in range(n):
+        inv = {item: rng.randint(0, 3) for item in ("wood", "diamond", "iron_pickaxe", "stone") if rng.random() < 0.6}
+        near = {m for m in ("table", "water") if rng.random() < 0.5}
+        action = rng.choice(["place(table)", "collect(tree)", "make(wood_pickaxe)", "collect(grass)"])
+        before = [f"has({k},{v})" for k, v in inv.items() if v] + [f"near({m})" for m in near]
+        ok = world(inv, near, action)
+        after = list(before)
+        if ok and action == "place(table)":
+            inv2 = dict(inv, diamond=inv["diamond"] - 2)
+            after = [f"has({k},{v})" for k, v in inv2.items() if v] + [f"near({m})" for m in near | {"table"}]
+        out.append(Transition(id=f"e{e}-t{i}", before=before, action=action, success=ok, after=after, episode=e))
+    return out
+
+
+@pytest.fixture(scope="module")
+def learnt():
+    rng = random.Random(7)
+    batches = [episode(rng, e) for e in range(4)]
+    return align(batches, PRIOR, AlignConfig()), episode(random.Random(99), 9, 200)
+
+
+def test_prior_rule_refuted_and_the_world_rules_learnt(learnt):
+    result, _ = learnt
+    ids = set(result.ruleset.ids())
+    assert "r_cs_table_wood" not in ids
+    assert "r_cs_pickaxe_table" in ids
+    assert "r_place_table_lacks_diamond_2" in ids
+    assert "r_collect_tree_lacks_iron_pickaxe_1" in ids
+    assert "r_make_wood_pickaxe_lacks_wood_1" in ids
+
+
+def test_learnt_rules_predict_fresh_transitions(learnt):
+    result, fresh = learnt
+    report = check([result.ruleset], fresh)
+    assert report.accuracy == 1.0 and report.ok
+    prior_report = check([PRIOR], fresh)
+    rate, n = cover_rate(prior_report, report, fresh)
+    assert n > 20 and rate == 1.0
+
+
+def test_the_curve_is_logged_per_iteration(learnt):
+    result, _ = learnt
+    assert [i.iteration for i in result.iterations] == [1, 2, 3, 4]
+    first, last = result.iterations[0], result.iterations[-1]
+    assert first.cover_rate_new == 0.0
+    assert last.cover_rate_new == 1.0 and last.accuracy_buffer == 1.0
+    assert last.buffer == 240 and all(i.optimal for i in result.iterations)
+
+
+def test_budget_limits_new_rules():
+    rng = random.Random(7)
+    result = align([episode(rng, 0, 120)], PRIOR, AlignConfig(budget=1, learn_effects=False))
+    learnt = [r for r in result.ruleset.rules if r.kind == "fail" and not r.id.startswith("r_cs_")]
+    assert len(learnt) == 1
+
+
+def test_patience_stops_when_the_cover_rate_stops_rising():
+    rng = random.Random(3)
+    aligner = Aligner(PRIOR, AlignConfig(patience=1))
+    batches = [episode(rng, e) for e in range(6)]
+    result = align(batches, PRIOR, AlignConfig(patience=1))
+    assert len(result.iterations) < 6
+    assert aligner.should_stop() is False

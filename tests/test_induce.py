@@ -1,0 +1,98 @@
+"""The symbolic inducer: failure bodies from the mode bias, effects, and what it refuses to guess."""
+
+from walle_asp.induce.effects import effect_candidates
+from walle_asp.induce.failures import failure_candidates
+from walle_asp.induce.literals import ModeBias
+from walle_asp.records import Transition
+from walle_asp.rulefile import gate_text
+
+
+def T(i, before, action, success, after=None, stochastic=False):
+    return Transition(id=f"t{i}", before=before, action=action, success=success, after=after if after is not None else before, stochastic=stochastic)
+
+
+TABLE = [
+    T(1, ["has(diamond,1)", "has(wood,3)", "facing(grass)"], "place(table)", False),
+    T(2, ["has(wood,5)", "facing(grass)"], "place(table)", False),
+    T(3, ["has(diamond,3)", "has(coal,1)", "facing(grass)"], "place(table)", True, ["has(diamond,1)", "has(coal,1)", "facing(table)"]),
+    T(4, ["has(diamond,2)", "has(coal,2)", "facing(sand)"], "place(table)", True, ["has(coal,2)", "facing(table)"]),
+]
+
+
+def ids(cands):
+    return [c.rule.id for c in cands]
+
+
+def test_finds_a_rule_nobody_wrote_down_and_prefers_the_consumed_amount():
+    cands = failure_candidates(TABLE)
+    best = min(cands, key=lambda c: (-c.support, c.size))
+    assert best.rule.id == "r_place_table_lacks_diamond_2"
+    assert best.rule.clause == "fails(r_place_table_lacks_diamond_2,T) :- occurs(T,place(table)), count(T,diamond,N), N < 2."
+    assert "fewer than 2 diamond" in best.rule.gloss
+    gate_text("\n".join(c.rule.clause for c in cands) + "\n")
+
+
+def test_every_candidate_is_consistent_with_the_successes():
+    for c in failure_candidates(TABLE):
+        assert c.support >= 1
+        assert "lacks_coal" not in c.rule.id or c.size > min(x.size for x in failure_candidates(TABLE))
+
+
+def test_no_verdict_from_too_few_failures_of_an_action_never_seen_to_work():
+    few = [T(1, ["has(wood,1)"], "make(iron_pickaxe)", False), T(2, ["has(wood,2)"], "make(iron_pickaxe)", False)]
+    assert failure_candidates(few) == []
+    more = few + [T(3, [], "make(iron_pickaxe)", False)]
+    assert "r_make_iron_pickaxe_always" in ids(failure_candidates(more))
+    assert failure_candidates(more, ModeBias(min_unexplained=4)) == []
+
+
+def test_stochastic_failures_are_never_claimed():
+    random = [T(i, ["sees(cow)"], "eat(cow)", False, stochastic=True) for i in range(5)] + [T(9, ["sees(cow)"], "eat(cow)", True)]
+    assert failure_candidates(random) == []
+
+
+def test_lifted_rule_for_a_unary_action():
+    go = [
+        T(1, ["reachable(water)"], "go_to(tree)", False),
+        T(2, ["reachable(tree)"], "go_to(tree)", True),
+        T(3, ["reachable(water)", "reachable(tree)"], "go_to(tree)", True),
+    ]
+    clauses = [c.rule.clause for c in failure_candidates(go)]
+    assert "fails(r_go_to_x_no_reachable_x,T) :- occurs(T,go_to(X)), not holds(T,reachable(X))." in clauses
+
+
+def test_pairs_when_no_single_literal_explains():
+    data = [
+        T(1, ["near(table)"], "make(sword)", False),
+        T(2, ["near(furnace)"], "make(sword)", False),
+        T(3, ["near(table)", "near(furnace)"], "make(sword)", True),
+        T(4, [], "make(sword)", False),
+    ]
+    assert {"r_make_sword_no_near_table", "r_make_sword_no_near_furnace"} <= set(ids(failure_candidates(data)))
+
+
+def test_effects_certain_guarded_and_chance():
+    rows = [
+        T(1, ["has(wood,1)"], "collect(tree)", True, ["has(wood,2)"]),
+        T(2, ["has(wood,4)"], "collect(tree)", True, ["has(wood,5)"]),
+        T(3, ["has(wood,9)"], "collect(tree)", True, ["has(wood,9)"]),
+        T(4, ["has(wood,2)"], "collect(tree)", True, ["has(wood,3)", "has(sapling,1)"]),
+        T(5, ["has(wood,3)"], "collect(tree)", True, ["has(wood,4)", "has(sapling,1)"]),
+        T(6, [], "collect(tree)", True, ["has(wood,1)"]),
+    ]
+    rules = {c.rule.id: c.rule for c in effect_candidates(rows)}
+    guarded = rules["r_collect_tree_gains_wood_1_if_lacks_wood_9"]
+    assert guarded.kind == "effect" and "count(T,wood,N), N < 9" in guarded.clause
+    chance = rules["r_collect_tree_may_gains_sapling_1"]
+    assert chance.kind == "may" and "observed after 33% of successes" in chance.gloss
+    gate_text("\n".join(r.clause for r in rules.values()) + "\n")
+
+
+def test_drifting_vitals_only_get_chance_rules():
+    rows = [T(i, ["has(food,5)"], "go_to(tree)", True, ["has(food,4)"]) for i in range(3)]
+    rows += [T(10 + i, ["has(food,5)"], "drink(water)", True, ["has(food,5)", "has(drink,1)"]) for i in range(3)]
+    rows += [T(20 + i, ["has(food,4)"], "eat(cow)", True, ["has(food,9)"]) for i in range(3)]
+    kinds = {c.rule.id: c.rule.kind for c in effect_candidates(rows)}
+    assert kinds["r_drink_water_gains_drink_1"] == "effect"
+    assert kinds["r_eat_cow_may_gains_food_5"] == "may"
+    assert "r_eat_cow_gains_food_5" not in kinds

@@ -1,0 +1,68 @@
+"""The knowledge graph read off a rule set's world model: edges, provenance, exports."""
+
+import networkx as nx
+
+from walle_asp.kg import build, chance_of
+from walle_asp.records import Transition
+from walle_asp.rulefile import gate_text
+
+RULES = gate_text("""
+% mines/2: an auxiliary the graph must see through
+mines(T, M) :- occurs(T, collect(M)).
+% r_stone_needs_pickaxe: stone needs a wood pickaxe
+fails(r_stone_needs_pickaxe, T) :- mines(T, stone), count(T, wood_pickaxe, N), N < 1.
+% r_table_diamonds: a table needs 2 diamonds
+fails(r_table_diamonds, T) :- occurs(T, place(table)), count(T, diamond, N), N < 2.
+% r_pick_near: a pickaxe needs a table nearby
+fails(r_pick_near, T) :- occurs(T, make(wood_pickaxe)), not holds(T, near(table)).
+% r_stone_gives_diamond: stone gives a diamond
+effect(r_stone_gives_diamond, T, gained(diamond, 1)) :- mines(T, stone), not failed(T).
+% r_table_cost: a table costs 2 diamonds
+effect(r_table_cost, T, lost(diamond, 2)) :- occurs(T, place(table)), not failed(T).
+% r_grass_sapling: grass sometimes gives a sapling (p 0.1)
+may(r_grass_sapling, T, gained(sapling, 1)) :- occurs(T, collect(grass)), not failed(T).
+""", "kg.lp")
+
+ACTIONS = ["collect(stone)", "collect(grass)", "place(table)", "make(wood_pickaxe)"]
+
+
+def edges(kg):
+    return {(u, d["kind"], v, d["amount"], d["probability"]) for u, v, d in kg.edges()}
+
+
+def test_edges_from_the_rules_meaning():
+    kg = build(RULES, actions=ACTIONS)
+    found = edges(kg)
+    assert ("collect(stone)", "requires", "wood_pickaxe", 1, None) in found
+    assert ("place(table)", "requires", "diamond", 2, None) in found
+    assert ("make(wood_pickaxe)", "needs_nearby", "table", None, None) in found
+    assert ("collect(stone)", "produces", "diamond", 1, None) in found
+    assert ("place(table)", "consumes", "diamond", 2, None) in found
+    assert ("collect(grass)", "produces", "sapling", 1, 0.1) in found
+    assert ("diamond", "collected_from", "stone", None, None) in found
+    assert kg.producers("diamond") == [("collect(stone)", 1, None)]
+
+
+def test_provenance_names_rules_and_transitions():
+    ts = [Transition(id=f"t{i}", before=["has(wood_pickaxe,1)"], action="collect(stone)", success=True) for i in range(3)]
+    kg = build(RULES, ts, actions=ACTIONS)
+    [(u, v, d)] = [e for e in kg.edges("produces") if e[1] == "diamond"]
+    assert d["rules"] == ["r_stone_gives_diamond"] and d["support"] == 3 and d["transitions"] == ["t0", "t1", "t2"]
+
+
+def test_exports(tmp_path):
+    kg = build(RULES, actions=ACTIONS)
+    facts = kg.to_facts()
+    gate_text(facts, "kg-facts.lp")
+    assert "kg_requires(place(table),diamond,2)." in facts and "kg_collected_from(diamond,stone)." in facts
+    kg.write_graphml(tmp_path / "kg.graphml")
+    assert nx.read_graphml(tmp_path / "kg.graphml").number_of_edges() == kg.graph.number_of_edges()
+    kg.draw(tmp_path / "kg.png", "test")
+    assert (tmp_path / "kg.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_chance_from_the_gloss():
+    assert chance_of("collecting grass sometimes gives 1 sapling (p 0.1)") == 0.1
+    assert chance_of("x (observed after 33% of successes)") == 0.33
+    assert chance_of("gives 1 sapling with probability 0.5") == 0.5
+    assert chance_of("certain") is None

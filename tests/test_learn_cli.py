@@ -1,0 +1,51 @@
+import json
+import random
+
+from walle_asp.records import write_transitions
+from walle_asp.rulefile import load_rules
+
+from test_align import PRIOR, episode
+
+
+def test_learn_from_transitions_writes_rules_kg_and_report(cli, tmp_path, write):
+    rng = random.Random(5)
+    tr = tmp_path / "t.jsonl"
+    write_transitions(tr, [t for e in range(3) for t in episode(rng, e)])
+    prior = write("prior.lp", "\n".join(r.clause for r in PRIOR.rules) + "\n")
+    out = tmp_path / "learnt" / "rules.lp"
+    code, stdout, err = cli("learn", "--transitions", tr, "--prior", prior, "--out", out, "--no-progress")
+    assert code == 0, err
+    rules = load_rules(out)
+    assert "r_place_table_lacks_diamond_2" in rules.ids() and "r_cs_table_wood" not in rules.ids()
+    assert rules.header.learner == "walle-asp symbolic" and rules.header.source == (str(tr),)
+    report = json.loads((tmp_path / "learnt" / "rules.report.json").read_text())
+    assert [i["iteration"] for i in report["iterations"]] == [1, 2, 3]
+    assert (tmp_path / "learnt" / "rules.graphml").exists()
+    load_rules(tmp_path / "learnt" / "rules.kg.lp")
+    assert "learned failure rules:" in stdout and "r_place_table_lacks_diamond_2" in stdout
+    code, _, _ = cli("check", out, "--transitions", tr)
+    assert code == 0
+
+
+def test_learn_a_mars_world_offline(cli, tmp_path):
+    out = tmp_path / "task.lp"
+    code, stdout, err = cli("learn", "--world", "task", "--episodes", "2", "--steps", "150", "--seed", "1", "--out", out, "--json")
+    assert code == 0, err
+    data = json.loads(stdout)
+    assert len(data["iterations"]) == 2
+    rules = load_rules(out)
+    assert rules.header.world == "task"
+    assert any(r.kind == "fail" and not r.id.startswith("r_cs_") for r in rules.rules)
+
+
+def test_learn_refuses_a_missing_transition_file(cli, tmp_path):
+    code, _, err = cli("learn", "--transitions", tmp_path / "none.jsonl", "--out", tmp_path / "r.lp", "--no-progress")
+    assert code == 2 and "none.jsonl: no such file" in err
+    assert not (tmp_path / "r.lp").exists()
+
+
+def test_kg_show_draws_a_rule_file(cli, tmp_path, write):
+    rules = write("r.lp", "\n".join(r.clause for r in PRIOR.rules) + "\neffect(r_cost, T, lost(wood, 2)) :- occurs(T, place(table)), not failed(T).\n")
+    code, out, err = cli("kg", "show", "--rules", rules, "--out", tmp_path / "kg.png")
+    assert code == 0, err
+    assert (tmp_path / "kg.png").exists() and "place(table) -consumes 2-> wood" in out
