@@ -4,7 +4,7 @@
     step = proposer.propose(facts, unlocked, blocked)      # Step("collect(tree)", 1.0, "llm") or None
 
 It plays the role of :class:`~walle_asp.agents.planner.Planner` in the MPC loop
-(:class:`~walle_asp.agents.mpc.MPC`): ``propose(facts, unlocked, blocked) -> Step | None``,
+(:class:`~walle_asp.agents.mpc.MPC`): ``propose(facts, unlocked, blocked, hurt) -> Step | None``,
 ``observe(action, success, gained)`` after each committed action, a ``book`` the loop absorbs
 the world model's judgements into, and a ``judge`` slot (unused: the model judges through MPC).
 
@@ -205,9 +205,10 @@ class LLMProposer:
 
     # ------------------------------------------------------------------ the proposer's protocol
 
-    def propose(self, facts: Iterable[str], unlocked: Iterable[str], blocked: set[str] = frozenset()) -> Step | None:
+    def propose(self, facts: Iterable[str], unlocked: Iterable[str], blocked: set[str] = frozenset(), hurt: bool = False) -> Step | None:
+        """``hurt``: health dropped since the last decision (the prompt says so)."""
         facts = list(facts)
-        messages = self.messages(set(unlocked), blocked)
+        messages = self.messages(set(unlocked), blocked, hurt)
         for ask in range(1, self.asks + 1):
             answer = self.client.complete(messages, prompt_version=PROMPT_VERSION, purpose="next action").text
             self.answers.append(answer)
@@ -236,7 +237,7 @@ class LLMProposer:
 
     # ------------------------------------------------------------------ the prompt
 
-    def messages(self, unlocked: set[str], blocked: Iterable[str] = ()) -> list[dict[str, str]]:
+    def messages(self, unlocked: set[str], blocked: Iterable[str] = (), hurt: bool = False) -> list[dict[str, str]]:
         todo = [a for a in self.achievements if a not in unlocked]
         parts = [f"Achievements still to unlock: {', '.join(todo) if todo else 'none'}."]
         if self.show_book:
@@ -247,6 +248,8 @@ class LLMProposer:
             parts.append("Your last actions:\n" + "\n".join(f"- {line}" for line in self.outcomes))
         if self._book.heard:
             parts.append("The world model judged your proposals for this state:\n" + "\n".join(f"- {line}" for line in self._book.heard))
+        if hurt:
+            parts.append("You just lost health.")
         ruled_out = sorted(set(blocked))
         if ruled_out:
             parts.append(f"Do not choose: {', '.join(ruled_out)}.")
