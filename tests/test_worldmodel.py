@@ -152,8 +152,6 @@ def test_a_fluent_outside_the_universe_grounds_again(model):
     assert model._grounded[1] is not grounded
 
 
-@pytest.mark.xfail(strict=True, reason="WorldModel._grow treats every new has(I,N) as outside the universe, "
-                   "though fluent(has(I,1..max_count)) is grounded for each known item: one grounding per new count")
 def test_a_new_count_of_a_known_item_reuses_the_grounding(model):
     model.check(["has(wood,1)"], "place(table)")
     grounded = model._grounded[1]

@@ -272,10 +272,17 @@ class WorldModel:
     # ------------------------------------------------------------- universe and grounding
 
     def _grow(self, state: Iterable[str], actions: Iterable[str]) -> None:
+        """Add unseen fluents and actions to the universe (and ground again). A count of an item is
+        added with every count up to ``max_count``, so later counts of it need no new grounding."""
         new_f = set(state) - self.fluents
         new_a = set(actions) - self.actions
         if new_f or new_a:
-            self.fluents |= {canonical_term(f) for f in new_f}
+            for f in new_f:
+                f = canonical_term(f)
+                self.fluents.add(f)
+                if f.startswith("has(") and "," in f:
+                    item = f[4:].split(",", 1)[0]
+                    self.fluents.update(f"has({item},{n})" for n in range(1, self.max_count + 1))
             self.actions |= {canonical_term(a) for a in new_a}
             self._grounded.clear()
 
@@ -286,8 +293,7 @@ class WorldModel:
         for f in sorted(self.fluents):
             lines.append(f"fluent({f}).")
         for i in sorted(items):
-            for n in range(1, self.max_count + 1):
-                lines.append(f"fluent(has({i},{n})).")
+            lines.extend(f"fluent(has({i},{n}))." for n in range(1, self.max_count + 1) if f"has({i},{n})" not in self.fluents)
         lines += [f"action({a})." for a in sorted(self.actions)]
         lines.append("#external init(F) : fluent(F).")
         lines.append("#external plan(A,T) : action(A), time(T).")
