@@ -28,8 +28,9 @@ from collections.abc import Callable, Sequence
 from pydantic import BaseModel, ConfigDict, Field
 
 from ..align import AlignConfig, Aligner
-from ..errors import EnvError
+from ..errors import EnvError, LLMConfigError
 from ..kg import KnowledgeGraph, build
+from ..llm.config import LLMConfig
 from ..records import RuleFileHeader, RuleSet, Transition
 from ..worldmodel import WorldModel
 from .beliefs import RecipeBook
@@ -56,6 +57,8 @@ class AgentSpec(BaseModel):
     knowledge: tuple[str, ...] = ("rules", "kg", "scene")
     knowledge_in: str = Field(default="model", pattern="^(model|prompt)$")
     experiments: bool = True
+    proposer: str = Field(default="planner", pattern="^(planner|llm)$")
+    llm: LLMConfig | None = None
 
     @property
     def label(self) -> str:
@@ -133,6 +136,7 @@ class AgentRun:
         self._rebuild([])
         self.tried: set[str] = set()
         self.learn_seconds = 0.0
+        self.llm_client = None  # made on the first LLM proposer, shared by the run's episodes
 
     # ------------------------------------------------------------------ knowledge
 
@@ -162,6 +166,19 @@ class AgentRun:
         self._rebuild(self.aligner.buffer)
         self.learn_seconds += time.perf_counter() - start
 
+    def _proposer(self):
+        """The planner, or (``proposer="llm"``) an LLM reading the env's text observation."""
+        if self.spec.proposer != "llm":
+            return Planner(self._book(), list(self.world.achievements))
+        from ..llm.client import LLMClient
+        from .llm_agent import llm_proposer
+
+        if self.llm_client is None:
+            if self.spec.llm is None:
+                raise LLMConfigError(f"agent {self.spec.label}: proposer llm needs an LLM config")
+            self.llm_client = LLMClient(self.spec.llm)
+        return llm_proposer(self.llm_client, self.env, self._book(), show_book=self.spec.knowledge_in == "prompt")
+
     # ------------------------------------------------------------------ playing
 
     def run(self, episodes: int, on_episode: Callable[[EpisodeResult], None] | None = None) -> list[EpisodeResult]:
@@ -181,7 +198,7 @@ class AgentRun:
         seed = episode_seed(self.seed, index)
         rng = random.Random(seed)
         facts = self.skills.begin_episode(seed, index)
-        planner = Planner(self._book(), list(self.world.achievements))
+        planner = self._proposer()
         if self.model is not None and self.spec.knowledge_in == "model":
             planner.judge = lambda facts, action: self.model.check(sorted(facts), action).ok
         mpc = MPC(planner, self.model if "rules" in self.spec.knowledge or "kg" in self.spec.knowledge else None, self.spec.rounds, self.spec.lookahead)
