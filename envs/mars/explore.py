@@ -51,6 +51,8 @@ EVADE = "evade"
 EXPLORE = "explore"
 """What the goal planner answers when what it needs is not on the map seen so far."""
 RESERVE = 4
+MAX_IDLE = 8
+"""Choices in a row that moved nothing before a noop lets time pass (so every episode ends)."""
 """Steps kept back at the end of an episode, so that no skill is cut short by the budget."""
 
 
@@ -81,7 +83,7 @@ class Explorer:
 
     def run(self, episodes: int) -> list[Transition]:
         for episode in range(episodes):
-            self._episode(episode)
+            self.run_episode(episode)
         return self.transitions
 
     def run_episode(self, episode: int) -> list[Transition]:
@@ -92,24 +94,35 @@ class Explorer:
 
     # ------------------------------------------------------------------ one episode
 
-    def _episode(self, episode: int) -> None:
+    def run_episode(self, episode: int) -> list[Transition]:
+        """Run one episode (seeded by the run seed and ``episode``); return its transitions."""
+        start = len(self.transitions)
         self.rng = random.Random(episode_seed(self.seed, episode))
         self.skills.begin_episode(episode_seed(self.seed, episode), episode)
         self.used = 0
         self.cooling: dict[str, int] = {}
         self.goal: tuple | None = None
         self.goal_age = 0
+        idle = 0
         while not self.env.done and self.left() > RESERVE:
-            action = self._choose()
-            if action == EXPLORE:
-                self._explore_frontier()
-                continue
-            if action == EVADE:
-                self._evade()
-                continue
-            if action is None or not self._affordable(action):
-                self._wander()
-                continue
+            used = self.used
+            self._act()
+            idle = idle + 1 if self.used == used else 0
+            if idle >= MAX_IDLE and not self.env.done:
+                self.skills.primitive("noop")  # nothing chosen could move: let time pass
+                self.used += 1
+                idle = 0
+        return self.transitions[start:]
+
+    def _act(self) -> None:
+        action = self._choose()
+        if action == EXPLORE:
+            self._explore_frontier()
+        elif action == EVADE:
+            self._evade()
+        elif action is None or not self._affordable(action):
+            self._wander()
+        else:
             result = self.skills.run(action, max_steps=self.left() - 1)
             self.used += result.steps
             t = result.transition
