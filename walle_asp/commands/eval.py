@@ -11,11 +11,12 @@ import time
 from ..eval.agents import SYNTAX
 
 HELP = "play Mars worlds with agents (and ablations); write results.json, results.md and reward plots"
-DESCRIPTION = (
-    "Run every agent in every world over the same seeded episodes (a learning agent carries what it "
-    "learnt from one episode to the next) and write DIR/results.json, DIR/results.md, "
-    "DIR/rewards.png and DIR/learning_curve.png.\n\n" + SYNTAX
-)
+DESCRIPTION = """\
+Run every agent in every world over the same seeded episodes (a learning agent carries what it
+learnt from one episode to the next) and write DIR/results.json, DIR/results.md, DIR/rewards.png
+and DIR/learning_curve.png. Progress goes to stderr; the table (or --json) to stdout.
+
+""" + SYNTAX
 
 
 def _positive(text: str) -> int:

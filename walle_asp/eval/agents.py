@@ -13,6 +13,7 @@ The agent's label is the string as written.
 
 from __future__ import annotations
 
+import textwrap
 import types
 import typing
 from collections.abc import Iterable, Sequence
@@ -46,13 +47,12 @@ ABLATIONS = {
 }
 
 SYNTAX = f"""\
-AGENT is NAME[:OPTION=VALUE]..., NAME one of {', '.join(AGENTS)}; the label in the results is
-the string as written. OPTIONs (AgentSpec fields): knowledge=rules+kg+scene (any of
+AGENT is NAME[:OPTION=VALUE]..., NAME one of {', '.join(AGENTS)}; its label in the
+results is the string as written. OPTIONs (AgentSpec fields): knowledge=rules+kg+scene (any of
 {', '.join(KNOWLEDGE)}, joined by +), knowledge_in=model|prompt, budget=N|unlimited, rounds=N,
 lookahead=N, learn_episodes=N, learn_every=N, experiments=true|false.
-Example: --agents prior,walle,walle:knowledge=rules,walle:budget=1,walle:knowledge_in=prompt,oracle.
---ablations paper adds: {', '.join(ABLATIONS['paper'])}
-(plain walle is rules+kg+scene, unlimited budget, knowledge in the model)."""
+Example: --agents prior,walle,walle:knowledge=rules,walle:budget=1,walle:knowledge_in=prompt,oracle
+{textwrap.fill("--ablations paper adds: " + ", ".join(ABLATIONS["paper"]) + " (plain walle is rules+kg+scene, unlimited budget, knowledge in the model).", 96)}"""
 
 
 class AgentStringError(BadInputError):
