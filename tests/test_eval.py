@@ -100,3 +100,12 @@ def test_help_text_names_options_and_ablations(capsys):
     assert "AGENT is NAME[:OPTION=VALUE]" in text
     assert "knowledge=rules+kg+scene" in text and "budget=N|unlimited" in text
     assert "--ablations paper adds: walle, walle:knowledge=rules, walle:knowledge=kg+scene, walle:budget=1" in text
+
+
+def test_an_empty_evaluation_is_bad_input():
+    from walle_asp.errors import BadInputError
+
+    with pytest.raises(BadInputError, match="episodes and steps must be at least 1, got 0 and 10"):
+        evaluate(resolve_worlds("default"), [parse_agent("prior")], episodes=0, steps=10)
+    with pytest.raises(BadInputError, match="at least one world and one agent"):
+        evaluate(resolve_worlds("default"), [], episodes=1, steps=10)

@@ -16,6 +16,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from ..agents.runner import AgentSpec, EpisodeResult
+from ..errors import BadInputError
 from .agents import AgentStringError, agent_strings, parse_agent, parse_agents
 from .report import markdown, write_results
 from .run import Job, WorldRef, resolve_worlds, run_jobs
@@ -62,6 +63,10 @@ def evaluate(
     on_job: Callable[[Job, list[EpisodeResult]], None] | None = None,
 ) -> Evaluation:
     """Run every agent in every world; rows in world order, then agent order."""
+    if episodes < 1 or steps < 1:
+        raise BadInputError(f"episodes and steps must be at least 1, got {episodes} and {steps}")
+    if not worlds or not agents:
+        raise BadInputError("an evaluation needs at least one world and one agent")
     jobs = [Job(world=w, agent=a, episodes=episodes, steps=steps, seed=seed) for w in worlds for a in agents]
     results = run_jobs(jobs, workers=workers, on_episode=on_episode, on_job=on_job)
     rows = add_oracle_ratios([row(j.world.label, j.world.spec, j.agent, r) for j, r in zip(jobs, results)])
