@@ -19,6 +19,7 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 LEARNING_KINDS = ("walle",)
+DASHES = ("--", ":", "-.")  # distinct, so that equal reference lines stay visible
 
 
 def _save(fig: Figure, path: Path) -> None:
@@ -76,9 +77,8 @@ def plot_learning_curves(rows: list[dict], path: str | Path) -> None:
         for r in mine:
             if r["kind"] in LEARNING_KINDS:
                 ax.plot(range(1, len(r["rewards"]) + 1), r["rewards"], marker="o", color=colour[r["agent"]], label=r["agent"])
-        for r in mine:
-            if r["kind"] not in LEARNING_KINDS:
-                ax.axhline(r["reward_mean"], linestyle="--", linewidth=1.2, color=colour[r["agent"]], label=f"{r['agent']} (mean)")
+        for n, r in enumerate(x for x in mine if x["kind"] not in LEARNING_KINDS):
+            ax.axhline(r["reward_mean"], linestyle=DASHES[n % len(DASHES)], linewidth=1.4, color=colour[r["agent"]], label=f"{r['agent']} (mean)")
         episodes = max((len(r["rewards"]) for r in mine), default=1)
         ax.set_xlim(0.5, episodes + 0.5)
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))
@@ -88,5 +88,5 @@ def plot_learning_curves(rows: list[dict], path: str | Path) -> None:
         ax.legend(fontsize="x-small")
     for k in range(len(worlds), lines * cols):
         axes[k // cols][k % cols].set_axis_off()
-    fig.suptitle("Reward per episode (dashed: mean of an agent that does not learn)", fontsize="medium")
+    fig.suptitle("Reward per episode (dashed and dotted: the mean of an agent that does not learn)", fontsize="medium")
     _save(fig, Path(path))
