@@ -24,11 +24,19 @@ setup: system-deps $(STAMP)
 demo: setup
 	$(VENV)/bin/walle-asp demo
 
-test: setup
+# The local LLM (llama.cpp built from source, about 8 minutes the first time) for the real-model test.
+llm-setup: setup
+	bash .ci/setup-llm.sh $(VENV)
+
+test: setup llm-setup
 	$(PY) -m pytest
 
 bench: setup
 	$(PY) benchmarks/check.py
+	$(PY) benchmarks/select.py
+	$(PY) benchmarks/select.py --sweep
+	$(PY) benchmarks/worldmodel.py
+	$(PY) benchmarks/env.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info .pytest_cache

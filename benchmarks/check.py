@@ -1,12 +1,14 @@
 """Benchmark: check 100 rules against 100k transitions, and the original method's way beside it.
 
 The original WALL-E code judges a rule by calling it, as a Python function, on every transition
-of its buffer. Here both sides get the same synthetic Mars-like data (seeded): each rule is a
+of its buffer. Here both sides get the same synthetic data (seeded; ``--data mars``: states that
+evolve like an agent's run, the default; ``--data uniform``: independent random states, the worst
+case for situation classes): each rule is a
 failure condition "action A fails when item I < k (and optionally fluent F absent)", once as an ASP
 clause checked by ``walle_asp.consistency.check`` and once as a Python function called per
 transition. Both produce per-rule fires / support / contradicts, and the benchmark asserts they agree.
 
-    python benchmarks/check.py [--transitions 100000] [--rules 100] [--seed 0] [--json]
+    python benchmarks/check.py [--transitions 100000] [--rules 100] [--seed 0] [--data mars|uniform] [--json]
 """
 
 from __future__ import annotations
@@ -29,8 +31,7 @@ MATERIALS = ["grass", "sand", "path", "tree", "stone", "water", "table", "furnac
 ACTIONS = [f"collect({m})" for m in MATERIALS[:6]] + ["place(table)", "place(stone)", "place(furnace)", "make(wood_pickaxe)", "make(stone_pickaxe)", "make(iron_pickaxe)", "sleep", "eat(cow)"]
 
 
-def make_data(n_transitions: int, n_rules: int, seed: int):
-    rng = random.Random(seed)
+def make_rules(n_rules: int, rng: random.Random):
     rules = []
     for i in range(n_rules):
         action = rng.choice(ACTIONS)
@@ -38,13 +39,44 @@ def make_data(n_transitions: int, n_rules: int, seed: int):
         k = rng.randint(1, 3)
         fluent = rng.choice(MATERIALS) if rng.random() < 0.5 else None
         rules.append((f"r_bench_{i}", action, item, k, fluent))
-    true_rules = rules[: n_rules // 4]
-    transitions = []
-    for j in range(n_transitions):
+    return rules
+
+
+def uniform_states(n: int, rng: random.Random):
+    """Worst case: every transition an independent random state (nothing for classes to merge)."""
+    for _ in range(n):
         inv = {i: rng.randint(0, 4) for i in ITEMS if rng.random() < 0.5}
         near = {m for m in MATERIALS if rng.random() < 0.3}
+        yield inv, near, rng.choice(ACTIONS), rng.choice(MATERIALS)
+
+
+def mars_states(n: int, rng: random.Random):
+    """Like an agent's run: the inventory grows and is spent a few items at a time, what is near
+    changes with where the player walks, and vitals drift; episodes of 200 skills."""
+    inv: dict[str, int] = {}
+    near: set[str] = set()
+    for j in range(n):
+        if j % 200 == 0:
+            inv, near = {}, {"grass"}
         action = rng.choice(ACTIONS)
-        before = [f"has({i},{n})" for i, n in inv.items() if n > 0] + [f"near({m})" for m in near] + ["has(health,9)", f"facing({rng.choice(MATERIALS)})"]
+        if rng.random() < 0.3:
+            near = {m for m in MATERIALS if rng.random() < 0.2} | {"grass"}
+        item = rng.choice(ITEMS)
+        if rng.random() < 0.6:
+            inv[item] = min(9, inv.get(item, 0) + 1)
+        elif inv.get(item):
+            inv[item] -= 1
+        yield dict(inv), set(near), action, rng.choice(sorted(near))
+
+
+def make_data(n_transitions: int, n_rules: int, seed: int, data: str = "mars"):
+    rng = random.Random(seed)
+    rules = make_rules(n_rules, rng)
+    true_rules = rules[: n_rules // 4]
+    states = mars_states if data == "mars" else uniform_states
+    transitions = []
+    for j, (inv, near, action, facing) in enumerate(states(n_transitions, rng)):
+        before = [f"has({i},{n})" for i, n in inv.items() if n > 0] + [f"near({m})" for m in near] + [f"has(health,{rng.randint(1, 9)})", f"facing({facing})"]
         fails = any(a == action and inv.get(i, 0) < k and (f is None or f not in near) for _, a, i, k, f in true_rules)
         transitions.append(Transition(id=f"t{j}", before=before, action=action, success=not fails))
     return rules, transitions
@@ -98,9 +130,10 @@ def main(argv=None) -> int:
     p.add_argument("--transitions", type=int, default=100_000)
     p.add_argument("--rules", type=int, default=100)
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--data", choices=["mars", "uniform"], default="mars", help="mars: states like an agent's run (default); uniform: independent random states, the worst case")
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
-    rules, transitions = make_data(a.transitions, a.rules, a.seed)
+    rules, transitions = make_data(a.transitions, a.rules, a.seed, a.data)
 
     start = time.perf_counter()
     ruleset = gate_text(asp_text(rules), "<bench>")
@@ -114,6 +147,7 @@ def main(argv=None) -> int:
     asp_stats = {r.id: (r.fires, r.support, r.contradicts) for r in report.rules}
     agree = asp_stats == py_stats
     result = {
+        "data": a.data,
         "transitions": a.transitions,
         "rules": a.rules,
         "asp_seconds": round(asp_seconds, 3),
@@ -124,7 +158,7 @@ def main(argv=None) -> int:
     if a.json:
         print(json.dumps(result))
     else:
-        print(f"check, {a.rules} rules x {a.transitions} transitions: clingo {asp_seconds:.2f} s, Python functions {py_seconds:.2f} s, counts agree: {agree}")
+        print(f"check, {a.rules} rules x {a.transitions} transitions ({a.data} states): clingo {asp_seconds:.2f} s, Python functions {py_seconds:.2f} s, counts agree: {agree}")
     return 0 if agree else 1
 
 

@@ -11,7 +11,12 @@ import socket
 
 import pytest
 
-pytest.importorskip("llama_cpp", reason="llama_cpp is not importable: run .ci/setup-llm.sh to install the local model")
+import os  # noqa: E402
+
+if os.environ.get("CI") == "true":
+    import llama_cpp  # noqa: F401  -- on CI the real model must run: make test installs it
+else:
+    pytest.importorskip("llama_cpp", reason="llama_cpp is not importable: run .ci/setup-llm.sh to install the local model")
 
 from walle_asp.llm import LLMClient, ProposeOptions, propose, translate_rule  # noqa: E402
 from walle_asp.llm.server import LocalModelServer  # noqa: E402

@@ -61,16 +61,23 @@ class FireTable:
     predicted_fail: frozenset[str]
 
 
+def _fired(model, situations: Situations) -> dict[str, set[str]]:
+    """For each rule, the transitions of the classes it owns and fires on."""
+    fires: dict[str, set[str]] = {}
+    for sym in model:
+        if sym.name == "fires":
+            fires.setdefault(sym.arguments[0].name, set()).update(situations.classes[sym.arguments[1].number].members)
+    return fires
+
+
 def fire_table(rulesets: RuleSet | Sequence[RuleSet], transitions: Sequence[Transition], *, timeout: float = 120.0) -> FireTable:
     rulesets = [rulesets] if isinstance(rulesets, RuleSet) else list(rulesets)
-    session, situations = _session(rulesets, transitions, Source("<show>", "#show fails/2.\n"))
+    session, situations = _session(rulesets, transitions, Source("<show>", "fires(R,T) :- fails(R,T), own(R,T).\n#show fires/2.\n"))
     session.ground()
-    model = session.solve(timeout=timeout).model
-    fires: dict[str, set[str]] = {r.id: set() for rs in rulesets for r in rs.rules if r.kind == "fail"}
-    for sym in model:
-        fires.setdefault(sym.arguments[0].name, set()).update(situations.classes[sym.arguments[1].number].members)
+    fired = _fired(session.solve(timeout=timeout).model, situations)
+    fires = {r.id: frozenset(fired.get(r.id, ())) for rs in rulesets for r in rs.rules if r.kind == "fail"}
     predicted = frozenset(t for s in fires.values() for t in s)
-    return FireTable({k: frozenset(v) for k, v in fires.items()}, predicted)
+    return FireTable(fires, predicted)
 
 
 def _ratio(a: int, b: int) -> float | None:
@@ -83,23 +90,28 @@ def check(rulesets: Sequence[RuleSet], transitions: Sequence[Transition], *, tim
     session.ground()
     model = session.solve(timeout=timeout).model
     stats: dict[str, tuple[int, int, int]] = {}
-    predicted_fail: set[int] = set()
     examples: dict[str, str] = {}
-    tp = fp = tn = fn = 0
     for sym in model:
         if sym.name == "stat":
             stats[sym.arguments[0].name] = tuple(a.number for a in sym.arguments[1:])
-        elif sym.name == "predicted_fail":
-            predicted_fail.add(sym.arguments[0].number)
-        elif sym.name == "confusion":
-            tp, fp, tn, fn = (a.number for a in sym.arguments)
         elif sym.name == "example":
             examples[sym.arguments[0].name] = min(situations.classes[sym.arguments[1].number].members_ok)
-    mispredicted = [
-        tid
-        for c in situations.classes
-        for tid in (c.members_ok if c.id in predicted_fail else c.members_fail)
-    ]
+    fail_ids = {r.id for rs in rulesets for r in rs.rules if r.kind == "fail"}
+    predicted_fail = {t for rid, members in _fired(model, situations).items() if rid in fail_ids for t in members}
+    tp = fp = tn = fn = 0
+    mispredicted = []
+    for t in transitions:
+        predicted = t.id in predicted_fail
+        if predicted and not t.success:
+            tp += 1
+        elif predicted:
+            fp += 1
+            mispredicted.append(t.id)
+        elif t.success:
+            tn += 1
+        else:
+            fn += 1
+            mispredicted.append(t.id)
     rule_stats = []
     for rs in rulesets:
         for r in rs.rules:

@@ -1,23 +1,27 @@
-"""Situation classes: transitions that no loaded rule can tell apart, grounded once.
+"""Situation classes: transitions that a rule cannot tell apart, grounded once.
 
 clingo's parser costs about a microsecond per token here, so a hundred thousand transitions of
 fifteen facts each take longer to read than to ground. But a rule can only see what its body
-asks about. For a given set of rules, each transition is projected onto
+asks about. Each failure rule (with the auxiliary rules it reads) is a *scope*; for each scope,
+each transition its rule can apply to (one of its ``occurs(T, P)`` patterns unifies with the
+action, or it has none) is projected onto
 
-* the facts that unify with some ``holds(T, P)`` pattern of a rule that can apply to its action
-  (a rule applies when one of its ``occurs(T, P)`` patterns unifies with the action, or it has none);
-* the ``has(I, N)`` facts of the items such rules count, where a count that is only compared with
-  integer constants (``count(T, wood, N), N < 2``) is replaced by the least value of its interval
-  between the thresholds, which keeps every comparison's truth;
+* the facts that unify with one of the scope's ``holds(T, P)`` patterns;
+* the ``has(I, N)`` facts of the items it counts, where a count that is only compared with integer
+  constants (``count(T, wood, N), N < 2``) is replaced by the least value of its interval between
+  the thresholds, which keeps every comparison's truth;
 
 and transitions with the same action and projection form one class, weighted by how many of its
-members succeeded and failed. The projection is sound: a rule fires on a class exactly when it
-fires on each member. Rules with effects read the state after the action, so transitions their
-patterns can apply to keep their full facts and are only merged when identical.
+members succeeded and failed, and owned (``own(R, C)``) by the scope's rule. The projection is
+sound: a rule fires on its class exactly when it fires on each member; which transitions are
+predicted to fail is the union, over rules, of the members of the classes they fire on. Effect
+and chance rules read the state after the action: they share one scope whose classes keep the
+full facts and merge only identical transitions.
 """
 
 from __future__ import annotations
 
+import gc
 from bisect import bisect_right
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
@@ -26,7 +30,7 @@ import clingo
 import clingo.ast as A
 
 from .facts import asp_string
-from .records import RuleSet, Transition
+from .records import Rule, RuleSet, Transition
 from .solver import Source, parse_ast
 
 _COMPARISONS = {
@@ -99,6 +103,7 @@ class _ClauseView:
     counted: set[str] = field(default_factory=set)
     counts_all: bool = False
     reads_after: bool = False
+    aux: bool = False
 
 
 @dataclass
@@ -153,18 +158,17 @@ def _count_usage(stm: A.AST, view: _ClauseView, exact: set[str], cuts: dict[str,
     return simple
 
 
-def _analyse(rulesets: Sequence[RuleSet]) -> _View:
+def _analyse(rules: Sequence[Rule]) -> _View:
     clauses: list[_ClauseView] = []
     exact: set[str] = set()
     cuts: dict[str, set[int]] = {}
     all_exact = False
-    for rs in rulesets:
-        for rule in rs.rules:
+    for rule in rules:
             def visit(stm: A.AST, rule=rule) -> None:
                 nonlocal all_exact
                 if stm.ast_type != A.ASTType.Rule:
                     return
-                view = _ClauseView(reads_after=rule.kind in ("effect", "may"))
+                view = _ClauseView(reads_after=rule.kind in ("effect", "may"), aux=rule.kind == "aux")
                 for lit in stm.body:
                     if lit.ast_type == A.ASTType.Literal and lit.sign == A.Sign.NoSign:
                         view.occurs.extend(a.arguments[1] for a in _atoms(lit, "occurs", 2))
@@ -189,9 +193,51 @@ def _analyse(rulesets: Sequence[RuleSet]) -> _View:
     return _View(clauses, exact, all_exact, thresholds)
 
 
+def _body_predicates(rule: Rule) -> set[tuple[str, int]]:
+    found: set[tuple[str, int]] = set()
+
+    def visit(stm: A.AST) -> None:
+        if stm.ast_type == A.ASTType.Rule:
+            for b in stm.body:
+                for n in _walk(b):
+                    if n.ast_type == A.ASTType.SymbolicAtom and n.symbol.ast_type == A.ASTType.Function:
+                        found.add((n.symbol.name, len(n.symbol.arguments)))
+
+    parse_ast(Source(rule.id, rule.clause), visit)
+    return found
+
+
+@dataclass(frozen=True)
+class Scope:
+    """Rules grounded on the same classes: one failure rule (with the auxiliary rules it reads), or
+    every effect and chance rule together (those read the state after, and are checked exactly)."""
+
+    name: str
+    rules: tuple[str, ...]
+    view: _View
+    exact: bool
+
+
+def scopes(rulesets: Sequence[RuleSet]) -> list[Scope]:
+    rules = [r for rs in rulesets for r in rs.rules]
+    aux = [r for r in rules if r.kind == "aux"]
+    aux_names = {tuple(r.id.rsplit("/", 1)) for r in aux}
+    aux_names = {(name, int(arity)) for name, arity in aux_names}
+    out = []
+    for rule in rules:
+        if rule.kind == "fail":
+            reads_aux = bool(_body_predicates(rule) & aux_names)
+            out.append(Scope(rule.id, (rule.id,), _analyse([rule] + (aux if reads_aux else [])), False))
+    effects = [r for r in rules if r.kind in ("effect", "may")]
+    if effects:
+        out.append(Scope("effects", tuple(r.id for r in effects), _analyse(effects + aux), True))
+    return out
+
+
 @dataclass
 class SituationClass:
     id: int
+    scope: Scope
     action: str
     facts: tuple[str, ...]
     after: tuple[str, ...]
@@ -206,18 +252,33 @@ class SituationClass:
 @dataclass
 class Situations:
     classes: list[SituationClass]
-    reads_after: bool
 
     def facts(self) -> str:
+        """The classes as facts. Fluents and actions are numbered once (``fluent_code/2``,
+        ``action_code/2``) and each class lists numbers (``v/2``, ``o/2``): clingo reads them about
+        twice as fast as the terms spelt out, and two rules turn them back into ``holds/2`` and
+        ``occurs/2``."""
+        fluents: dict[str, int] = {}
+        actions: dict[str, int] = {}
         lines: list[str] = []
         for c in self.classes:
-            lines.append(f"occurs({c.id},{c.action}).")
-            lines.extend(f"holds({c.id},{f})." for f in c.facts)
+            code = actions.setdefault(c.action, len(actions))
+            lines.append(f"o({c.id},{code}).")
+            for f in c.facts:
+                k = fluents.get(f)
+                if k is None:
+                    k = fluents[f] = len(fluents)
+                lines.append(f"v({c.id},{k}).")
             lines.extend(f"after({c.id},{f})." for f in c.after)
+            lines.extend(f"own({r},{c.id})." for r in c.scope.rules)
             if c.members_ok:
                 lines.append(f"n({c.id},ok,{len(c.members_ok)}).")
             if c.members_fail:
                 lines.append(f"n({c.id},fail,{len(c.members_fail)}).")
+        lines.extend(f"fluent_code({k},{f})." for f, k in fluents.items())
+        lines.extend(f"action_code({k},{a})." for a, k in actions.items())
+        lines.append("holds(C,F) :- v(C,K), fluent_code(K,F).")
+        lines.append("occurs(C,A) :- o(C,K), action_code(K,A).")
         return "\n".join(lines) + "\n"
 
 
@@ -228,26 +289,61 @@ def _parse(text: str, cache: dict) -> clingo.Symbol:
     return symbol
 
 
-def group(rulesets: Sequence[RuleSet], transitions: Iterable[Transition]) -> Situations:
-    """Project ``transitions`` onto what ``rulesets`` can see and merge the indistinguishable ones."""
-    view = _analyse(rulesets)
-    symbols: dict[str, clingo.Symbol] = {}
-    per_action: dict[str, tuple] = {}
-    keep: dict[tuple[str, str], str | None] = {}
-    classes: dict[tuple, SituationClass] = {}
-    reads_after = any(c.reads_after for c in view.clauses)
+def group(rulesets: Sequence[RuleSet], transitions: Sequence[Transition]) -> Situations:
+    """For each scope, project ``transitions`` onto what its rules can see and merge the ones they
+    cannot tell apart."""
+    # Grouping allocates millions of small objects that all stay alive: the cyclic collector
+    # would walk every record again and again for nothing.
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        return _group(rulesets, transitions)
+    finally:
+        if collecting:
+            gc.enable()
 
-    def action_view(action: str) -> tuple:
+
+def _group(rulesets: Sequence[RuleSet], transitions: Sequence[Transition]) -> Situations:
+    symbols: dict[str, clingo.Symbol] = {}
+    classes: list[SituationClass] = []
+    by_action: dict[str, _ActionIndex] = {}
+    for t in transitions:
+        index = by_action.get(t.action)
+        if index is None:
+            index = by_action[t.action] = _ActionIndex([], {})
+        position = len(index.members)
+        index.members.append(t)
+        for fact in t.before:
+            index.postings.setdefault(fact, []).append(position)
+    for scope in scopes(rulesets):
+        _group_scope(scope, by_action, symbols, classes)
+    return Situations(classes)
+
+
+@dataclass
+class _ActionIndex:
+    """The transitions of one action, and for each fact the positions of those it holds in."""
+
+    members: list[Transition]
+    postings: dict[str, list[int]]
+
+
+def _group_scope(scope: Scope, by_action: dict[str, _ActionIndex], symbols: dict, out: list[SituationClass]) -> None:
+    view = scope.view
+    classes: dict[tuple, SituationClass] = {}
+
+    def action_view(action: str) -> tuple | None:
         sym = _parse(action, symbols)
         applicable = [c for c in view.clauses if not c.occurs or any(matches(p, sym) for p in c.occurs)]
+        if not any(not c.aux for c in applicable):
+            return None
         holds = [p for c in applicable for p in c.holds]
-        counted = set().union(*(c.counted for c in applicable)) if applicable else set()
+        counted = set().union(*(c.counted for c in applicable))
         counts_all = any(c.counts_all for c in applicable)
-        after = any(c.reads_after for c in applicable)
-        return holds, counted, counts_all, after
+        return holds, counted, counts_all
 
-    def projected(action: str, fact: str, av: tuple) -> str | None:
-        holds, counted, counts_all, _ = av
+    def projected(fact: str, av: tuple) -> str | None:
+        holds, counted, counts_all = av
         sym = _parse(fact, symbols)
         if any(matches(p, sym) for p in holds):
             return fact
@@ -265,26 +361,24 @@ def group(rulesets: Sequence[RuleSet], transitions: Iterable[Transition]) -> Sit
                 return f"has({item},{rep})" if rep > 0 else None
         return None
 
-    for t in transitions:
-        av = per_action.get(t.action)
+    for action, index in by_action.items():
+        av = action_view(action)
         if av is None:
-            av = per_action[t.action] = action_view(t.action)
-        kept = []
-        for fact in t.before:
-            key = (t.action, fact)
-            if key not in keep:
-                keep[key] = projected(t.action, fact, av)
-            value = keep[key]
-            if value is not None:
-                kept.append(value)
-        if av[3]:
-            kept = list(t.before)
-            after = t.after
+            continue
+        if scope.exact:
+            keys = [(t.before, t.after) for t in index.members]
         else:
-            after = ()
-        class_key = (t.action, tuple(sorted(set(kept))), after)
-        c = classes.get(class_key)
-        if c is None:
-            c = classes[class_key] = SituationClass(len(classes), t.action, class_key[1], after)
-        (c.members_ok if t.success else c.members_fail).append(t.id)
-    return Situations(list(classes.values()), reads_after)
+            kept: list[list[str]] = [[] for _ in index.members]
+            for fact, positions in index.postings.items():
+                value = projected(fact, av)
+                if value is not None:
+                    for i in positions:
+                        kept[i].append(value)
+            keys = [(frozenset(k), ()) for k in kept]
+        for t, (facts, after) in zip(index.members, keys):
+            class_key = (action, facts, after)
+            c = classes.get(class_key)
+            if c is None:
+                c = classes[class_key] = SituationClass(len(out), scope, action, facts if scope.exact else tuple(sorted(facts)), after)
+                out.append(c)
+            (c.members_ok if t.success else c.members_fail).append(t.id)
