@@ -14,6 +14,8 @@ Plans are made per rule set: from recorded states, a seeded random walk over the
 predicts to succeed (in the states it predicts); a third of them end, after a random number of
 steps, in an action predicted to fail, so that verification stops early as well as late.
 
+* ``seeded_universe``: the world model built with every Mars fluent and action up front, so
+  that it grounds once (the first pass, cold, without the regroundings).
 * ``scratch``: a fresh :class:`walle_asp.solver.Session` per call with the state and the plan as
   facts (``encodings/plan.lp`` grounded for the whole plan at once), without the explanation rules
   the world model adds, so it does less work per call than the world model.
@@ -41,7 +43,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from walle_asp.agents.runner import action_universe  # noqa: E402
 from walle_asp.envs.mars.explore import explore  # noqa: E402
 from walle_asp.envs.mars.truth import ground_truth  # noqa: E402
-from walle_asp.envs.mars.world import ITEMS, load_world  # noqa: E402
+from walle_asp.envs.mars.scene import CREATURE_KINDS  # noqa: E402
+from walle_asp.envs.mars.world import ITEMS, MATERIALS, load_world  # noqa: E402
 from walle_asp.kg import build  # noqa: E402
 from walle_asp.learning import default_prior  # noqa: E402
 from walle_asp.records import RuleSet, Transition  # noqa: E402
@@ -161,6 +164,33 @@ def time_calls(fn, calls) -> tuple[list[float], list]:
         answers.append(fn(*args))
         seconds.append(time.perf_counter() - start)
     return seconds, answers
+
+
+def mars_vocabulary() -> set[str]:
+    """Every fluent a Mars state can hold."""
+    things = MATERIALS + CREATURE_KINDS
+    out = {f"has({i},{n})" for i in ITEMS for n in range(1, 10)} | {"sleeping", "night"}
+    out |= {f"near({m})" for m in MATERIALS} | {f"on({m})" for m in MATERIALS} | {f"sees({c})" for c in CREATURE_KINDS}
+    out |= {f"{k}({x})" for k in ("facing", "known", "reachable") for x in things} | {"facing(boundary)"}
+    return out
+
+
+def _seeded(rulesets: list[RuleSet], kg, work: Workload) -> dict:
+    """A world model whose universe is the Mars vocabulary and action universe from the start."""
+    actions = set(work.actions) | {f"go_to({x})" for x in MATERIALS + CREATURE_KINDS} | {f"move({d})" for d in ("left", "right", "up", "down")}
+    model = WorldModel(rulesets, kg=kg, fluents=mars_vocabulary(), actions=actions)
+    start = time.perf_counter()
+    model.check(work.checks[0][0], work.checks[0][1])
+    first = time.perf_counter() - start
+    before = model._grounded.get(1)
+    cold, _ = time_calls(lambda s, a: model.check(s, a).ok, work.checks)
+    lp = model._grounded[1].session.control.statistics["problem"]["lp"]
+    return {
+        "first_call_ms": round(1000 * first, 3),
+        "cold": summary_ms(cold),
+        "groundings_after_the_first": int(model._grounded.get(1) is not before),
+        "program": {"fluents": len(model.fluents), "atoms": int(lp["atoms"]), "rules": int(lp["rules"])},
+    }
 
 
 def _is_count_of_known_item(fluent: str, model: WorldModel) -> bool:
@@ -290,6 +320,7 @@ def bench_ruleset(label: str, rulesets: list[RuleSet], work: Workload, n_plans: 
             "full_plans": sum(r[0] is None for r in reports),
         },
         "breakdown": _breakdown(model, work.checks, rulesets),
+        "seeded_universe": _seeded(rulesets, kg, work),
         "disagreements": {"check": check_disagree, "verify": verify_disagree},
     }
 
@@ -319,6 +350,9 @@ def print_table(results: list[dict], work: Workload, horizon: int) -> None:
         print(f"{'':28} a warm check: {b['check_ms']} ms = solve {b['solve_ms']} + symbol strings {b['symbol_strings_ms']} + other Python {b['python_rest_ms']}; "
               f"program {b['program']['atoms']} atoms / {b['program']['rules']} rules for {b['program']['actions']} actions; "
               f"grounded for {b['program_one_action']['action']} alone: {b['program_one_action']['atoms']} atoms, solve {b['solve_one_action_universe_ms']} ms")
+        u = r["seeded_universe"]
+        print(f"{'':28} universe seeded with the Mars vocabulary: first call {u['first_call_ms']} ms, then check {u['cold']['median_ms']} / "
+              f"{u['cold']['p95_ms']} ms with {u['groundings_after_the_first']} more groundings ({u['program']['atoms']} atoms)")
         print(f"{'':28} disagreements with scratch: {r['disagreements']['check']} checks, {r['disagreements']['verify']} plans")
 
 

@@ -28,4 +28,5 @@ def test_the_benchmark_prints_json_with_its_figures():
             assert 0 < r["check"][way]["median_ms"] <= r["check"][way]["p95_ms"] <= r["check"][way]["max_ms"]
         assert r["check"]["multishot_warm_groundings"] == 0
         assert r["breakdown"]["program"]["atoms"] > r["breakdown"]["program_one_action"]["atoms"] > 0
+        assert r["seeded_universe"]["groundings_after_the_first"] == 0
     assert set(data["targets"]) == {"check_median_ms", "verify_median_ms", "met"}
