@@ -16,7 +16,7 @@ from __future__ import annotations
 import textwrap
 import types
 import typing
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable
 
 from pydantic import ValidationError
 
@@ -155,12 +155,3 @@ def parse_agents(agents: str, ablations: str | None = None, *, llm=None) -> list
 
 def needs_llm(labels: Iterable[str]) -> bool:
     return any(label.split(":", 1)[0].strip() in LLM_AGENTS for label in labels)
-
-
-def learning(spec: AgentSpec) -> bool:
-    """Whether the agent learns across episodes (its reward per episode is a learning curve)."""
-    return spec.kind == "walle"
-
-
-def labels(specs: Sequence[AgentSpec]) -> list[str]:
-    return [s.label for s in specs]
