@@ -9,7 +9,7 @@
 %          effect_support(R,T,E) (the effect was observed: gained/lost as counted, becomes(F)
 %          when F holds after the action, stops(F) when it does not) and effect_contradicts(R,T,E)
 %          (T succeeded without it); a chance rule (may/3) is contradicted when its effect shows
-%          in none of at least may_evidence (default 3) successes it fires on.
+%          in none of at least N successes it fires on (evidence(R,N), default may_evidence = 5).
 % Shows:   stat(R,Fires,Support,Contradicts) per rule, fires(R,T), example(R,T) (a situation R
 %          contradicts); on plain transitions also confusion(TP,FP,TN,FN) (failure is the positive
 %          class) and mispredicted(T). With classes, the caller unions the members of the classes
@@ -17,10 +17,11 @@
 %
 % Run: python -m clingo encodings/base.lp encodings/consistency.lp RULES.lp FACTS.lp
 
-#const may_evidence = 3.
+#const may_evidence = 5.
 #defined outcome/2.
 #defined n/3.
 #defined own/2.
+#defined evidence/2.
 #defined rule/1.
 #defined effect_rule/1.
 #defined may_rule/1.
@@ -60,13 +61,18 @@ stat(R, F, S, C) :- effect_rule(R),
     F = #sum { W, T, E : effect(R, T, E), judged(R, T), weight(T, ok, W) },
     S = #sum { W, T, E : effect_support(R, T, E), weight(T, ok, W) },
     C = #sum { W, T, E : effect_contradicts(R, T, E), weight(T, ok, W) }.
-% A chance rule is contradicted when its effect never shows in at least may_evidence successes.
+% A chance rule is contradicted when its effect never shows in at least N successes it fires on:
+% evidence(R,N) when the caller states N (from the rule's probability: (1-p)^N < 1%), else
+% may_evidence.
 may_stat(R, F, S) :- may_rule(R),
     F = #sum { W, T, E : may(R, T, E), judged(R, T), weight(T, ok, W) },
     S = #sum { W, T, E : may(R, T, E), judged(R, T), observed_effect(T, E), weight(T, ok, W) }.
 stat(R, F, S, 0) :- may_stat(R, F, S), S > 0.
-stat(R, F, 0, 0) :- may_stat(R, F, 0), F < may_evidence.
-stat(R, F, 0, F) :- may_stat(R, F, 0), F >= may_evidence.
+needed(R, N) :- evidence(R, N).
+needed(R, may_evidence) :- may_rule(R), not stated(R).
+stated(R) :- evidence(R, _).
+stat(R, F, 0, 0) :- may_stat(R, F, 0), needed(R, N), F < N.
+stat(R, F, 0, F) :- may_stat(R, F, 0), needed(R, N), F >= N.
 observed_effect(T, becomes(F)) :- may(_, T, becomes(F)), after(T, F).
 observed_effect(T, stops(F)) :- may(_, T, stops(F)), observed(T), not after(T, F).
 

@@ -2,7 +2,8 @@
 
 import networkx as nx
 
-from walle_asp.kg import build, chance_of
+from walle_asp.glosses import chance_of
+from walle_asp.kg import build
 from walle_asp.records import Transition
 from walle_asp.rulefile import gate_text
 

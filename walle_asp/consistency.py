@@ -12,10 +12,13 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+import math
+
 import clingo
 import clingo.ast as A
 
 from .facts import asp_string, items_of, transition_facts
+from .glosses import chance_of
 from .situations import Situations, group
 from .records import CheckReport, Explanation, RuleSet, RuleStats, Transition
 from .resources import encoding
@@ -25,9 +28,20 @@ from .solver import Session, Source, parse_ast
 _VOCABULARY_ATOMS = {("holds", 2), ("occurs", 2), ("count", 3)}
 
 
+def evidence_needed(probability: float) -> int:
+    """Successes without the effect that refute a chance rule of this probability: (1-p)^N < 1%."""
+    p = min(max(probability, 0.01), 0.99)
+    return max(3, math.ceil(math.log(0.01) / math.log(1 - p)))
+
+
 def _rule_facts(rulesets: Sequence[RuleSet]) -> str:
     kinds = {"fail": "rule", "effect": "effect_rule", "may": "may_rule"}
-    return "".join(f"{kinds[r.kind]}({r.id}).\n" for rs in rulesets for r in rs.rules if r.kind in kinds)
+    lines = [f"{kinds[r.kind]}({r.id}).\n" for rs in rulesets for r in rs.rules if r.kind in kinds]
+    for rs in rulesets:
+        for r in rs.rules:
+            if r.kind == "may" and (p := chance_of(r.gloss)) is not None:
+                lines.append(f"evidence({r.id},{evidence_needed(p)}).\n")
+    return "".join(lines)
 
 
 def _items(rulesets: Sequence[RuleSet], transitions: Sequence[Transition]) -> set[str]:

@@ -24,6 +24,7 @@ from pathlib import Path
 import clingo.ast as A
 import networkx as nx
 
+from .glosses import chance_of
 from .records import RuleFileHeader, RuleSet, Transition, atomic_write_text
 from .solver import Source, parse_ast
 
@@ -141,23 +142,6 @@ class KnowledgeGraph:
 
 
 PROBE_COUNT = 5
-_PROBABILITY = (
-    re.compile(r"observed after (\d+)% of successes"),
-    re.compile(r"\(p (0?\.\d+|1(?:\.0*)?)\)"),
-    re.compile(r"with probability (0?\.\d+|1(?:\.0*)?)"),
-)
-
-
-def chance_of(gloss: str) -> float | None:
-    """The probability a chance rule's gloss states, if it states one."""
-    for i, pattern in enumerate(_PROBABILITY):
-        match = pattern.search(gloss)
-        if match:
-            value = float(match.group(1))
-            return value / 100 if i == 0 else value
-    return None
-
-
 def _ground_actions(rulesets: Sequence[RuleSet]) -> set[str]:
     """Ground action terms that rules name in ``occurs(T, A)``."""
     found: set[str] = set()

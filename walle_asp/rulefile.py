@@ -480,23 +480,35 @@ def program_text(rulesets: Iterable[RuleSet]) -> str:
     return "\n".join(rule.clause for rs in rulesets for rule in rs.rules) + "\n"
 
 
+@lru_cache(maxsize=65536)
+def _counted_items(clause: str) -> tuple[frozenset[str], bool]:
+    items: set[str] = set()
+    open_item = False
+
+    def visit(stm: A.AST) -> None:
+        nonlocal open_item
+        if stm.ast_type != A.ASTType.Rule:
+            return
+        for b in stm.body:
+            for sig, node, _ in _atoms(b):
+                if sig == ("count", 3):
+                    arg = node.symbol.arguments[1]
+                    if arg.ast_type == A.ASTType.SymbolicTerm or (arg.ast_type == A.ASTType.Function and not arg.arguments):
+                        items.add(str(arg))
+                    else:
+                        open_item = True
+
+    parse_ast(Source("<rules>", clause), visit)
+    return frozenset(items), open_item
+
+
 def referenced_items(rulesets: Iterable[RuleSet]) -> tuple[set[str], bool]:
     """Item constants named in ``count/3`` body literals, and whether some literal leaves the item open."""
     items: set[str] = set()
     open_item = False
     for rs in rulesets:
         for rule in rs.rules:
-            def visit(stm: A.AST) -> None:
-                nonlocal open_item
-                if stm.ast_type != A.ASTType.Rule:
-                    return
-                for b in stm.body:
-                    for sig, node, _ in _atoms(b):
-                        if sig == ("count", 3):
-                            arg = node.symbol.arguments[1]
-                            if arg.ast_type == A.ASTType.SymbolicTerm or (arg.ast_type == A.ASTType.Function and not arg.arguments):
-                                items.add(str(arg))
-                            else:
-                                open_item = True
-            parse_ast(Source(rs.path or "<rules>", rule.clause), visit)
+            named, unnamed = _counted_items(rule.clause)
+            items |= named
+            open_item = open_item or unnamed
     return items, open_item

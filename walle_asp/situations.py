@@ -25,6 +25,7 @@ import gc
 from bisect import bisect_right
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import clingo
 import clingo.ast as A
@@ -158,53 +159,65 @@ def _count_usage(stm: A.AST, view: _ClauseView, exact: set[str], cuts: dict[str,
     return simple
 
 
+@lru_cache(maxsize=65536)
+def _rule_analysis(kind: str, clause: str) -> tuple[tuple[_ClauseView, ...], frozenset[str], tuple[tuple[str, frozenset[int]], ...], bool, frozenset[tuple[str, int]]]:
+    """What one rule's clauses can see (cached: the same rules are checked many times)."""
+    clauses: list[_ClauseView] = []
+    exact: set[str] = set()
+    cuts: dict[str, set[int]] = {}
+    all_exact = False
+    body: set[tuple[str, int]] = set()
+
+    def visit(stm: A.AST) -> None:
+        nonlocal all_exact
+        if stm.ast_type != A.ASTType.Rule:
+            return
+        for b in stm.body:
+            for n in _walk(b):
+                if n.ast_type == A.ASTType.SymbolicAtom and n.symbol.ast_type == A.ASTType.Function:
+                    body.add((n.symbol.name, len(n.symbol.arguments)))
+        view = _ClauseView(reads_after=kind in ("effect", "may"), aux=kind == "aux")
+        for lit in stm.body:
+            if lit.ast_type == A.ASTType.Literal and lit.sign == A.Sign.NoSign:
+                view.occurs.extend(a.arguments[1] for a in _atoms(lit, "occurs", 2))
+        if kind == "aux":
+            view.occurs = []
+        view.holds = [a.arguments[1] for a in _atoms(stm, "holds", 2)]
+        for pattern in view.holds:
+            if pattern.ast_type == A.ASTType.Function and pattern.name == "has":
+                first = pattern.arguments[0] if pattern.arguments else None
+                if first is not None and first.ast_type == A.ASTType.SymbolicTerm:
+                    exact.add(str(first.symbol))
+                else:
+                    all_exact = True
+            elif pattern.ast_type == A.ASTType.Variable:
+                all_exact = True
+        if not _count_usage(stm, view, exact, cuts):
+            all_exact = True
+        clauses.append(view)
+
+    parse_ast(Source("<rule>", clause), visit)
+    return tuple(clauses), frozenset(exact), tuple((i, frozenset(c)) for i, c in cuts.items()), all_exact, frozenset(body)
+
+
 def _analyse(rules: Sequence[Rule]) -> _View:
     clauses: list[_ClauseView] = []
     exact: set[str] = set()
     cuts: dict[str, set[int]] = {}
     all_exact = False
     for rule in rules:
-            def visit(stm: A.AST, rule=rule) -> None:
-                nonlocal all_exact
-                if stm.ast_type != A.ASTType.Rule:
-                    return
-                view = _ClauseView(reads_after=rule.kind in ("effect", "may"), aux=rule.kind == "aux")
-                for lit in stm.body:
-                    if lit.ast_type == A.ASTType.Literal and lit.sign == A.Sign.NoSign:
-                        view.occurs.extend(a.arguments[1] for a in _atoms(lit, "occurs", 2))
-                if rule.kind == "aux":
-                    view.occurs = []
-                view.holds = [a.arguments[1] for a in _atoms(stm, "holds", 2)]
-                for pattern in view.holds:
-                    if pattern.ast_type == A.ASTType.Function and pattern.name == "has":
-                        first = pattern.arguments[0] if pattern.arguments else None
-                        if first is not None and first.ast_type == A.ASTType.SymbolicTerm:
-                            exact.add(str(first.symbol))
-                        else:
-                            all_exact = True
-                    elif pattern.ast_type == A.ASTType.Variable:
-                        all_exact = True
-                if not _count_usage(stm, view, exact, cuts):
-                    all_exact = True
-                clauses.append(view)
-
-            parse_ast(Source(rule.id, rule.clause), visit)
+        views, rule_exact, rule_cuts, rule_all, _ = _rule_analysis(rule.kind, rule.clause)
+        clauses.extend(views)
+        exact |= rule_exact
+        for item, c in rule_cuts:
+            cuts.setdefault(item, set()).update(c)
+        all_exact = all_exact or rule_all
     thresholds = {item: sorted(c for c in cut if c > 0) for item, cut in cuts.items() if item not in exact}
     return _View(clauses, exact, all_exact, thresholds)
 
 
 def _body_predicates(rule: Rule) -> set[tuple[str, int]]:
-    found: set[tuple[str, int]] = set()
-
-    def visit(stm: A.AST) -> None:
-        if stm.ast_type == A.ASTType.Rule:
-            for b in stm.body:
-                for n in _walk(b):
-                    if n.ast_type == A.ASTType.SymbolicAtom and n.symbol.ast_type == A.ASTType.Function:
-                        found.add((n.symbol.name, len(n.symbol.arguments)))
-
-    parse_ast(Source(rule.id, rule.clause), visit)
-    return found
+    return set(_rule_analysis(rule.kind, rule.clause)[4])
 
 
 @dataclass(frozen=True)

@@ -20,6 +20,10 @@ Actions (terms, as in the shared vocabulary) and what success means:
   the plan, mark cells that refuse a move, replan; success = now facing X. It fails at once,
   deterministically, when X is not ``reachable``; a failure after that is marked ``stochastic``
   (the creatures or the map that defeated it are not in the facts).
+* ``shelter``: at night, wait it out in a nook (see :meth:`Skills._do_shelter`); marked
+  ``stochastic``: what the night brings is not in the facts.
+* ``shelter``: at night, wait it out in a nook (see :meth:`Skills._do_shelter`); marked
+  ``stochastic``: what the night brings is not in the facts.
 * primitives ``move(D)``, ``do``, ``noop``. A move's outcome depends on a cell the facts do not
   show, so it is marked ``stochastic``.
 
@@ -47,6 +51,8 @@ from .world import MATERIALS, MAKEABLE, PLACEABLE
 log = logging.getLogger(__name__)
 
 MAX_HITS = 12
+NOOK_RADIUS = 12
+MORNING_WAIT = 60
 MAX_WAITS = 3
 CREATURES = ("cow", "zombie", "skeleton")
 EATABLE_TARGETS = CREATURES + ("plant",)
@@ -259,6 +265,145 @@ class Skills:
         success = killed and (ate or not need_eatable)
         return before, observation, term, success, feedback or "no steps left", True
 
+    # ------------------------------------------------------------------ the night
+
+    def _do_shelter(self, _):
+        """Wait out the night in a nook: walk to the known cell with the fewest open sides, wall up
+        what stones and the trick of stepping out and back allow (a move turns the player), fight
+        what comes through the last opening, and wall that too once its attacker is dead. Sleep
+        only when walled in on all four sides. Success: alive when the night is over."""
+        before, observation = self._snapshot()
+        if not self._is_night():
+            return before, observation, "shelter", False, "shelter: it is not night", False
+        cell = self._nook()
+        if cell is None:
+            return before, observation, "shelter", False, "shelter: no nook known", False
+        for move in self.scene.path_to(cell) or ():
+            if self.env.done or self._left() <= 1:
+                break
+            self.primitive(f"move_{move}")
+        if self.scene.pos != cell:
+            return before, observation, "shelter", False, "shelter: could not reach the nook", True
+        self._wall_up()
+        slept = False
+        waited = 0
+        while (self._is_night() or (self._creatures_near() and waited < MORNING_WAIT)) and not self.env.done and self._left() > 0:
+            waited += 0 if self._is_night() else 1
+            enemy = self._adjacent_creature()
+            if enemy is not None:
+                self._fight(enemy)
+                self._wall_up()
+            elif not self._open_sides() and self.env.player.inventory["energy"] < self.env.world.items["energy"].max and not slept:
+                self.primitive("sleep")
+                slept = True
+                while self.env.player.sleeping and not self.env.done and self._left() > 0:
+                    self.primitive("noop")
+            else:
+                self.primitive("noop")
+        self._unwall()
+        alive = not self.env.done or self.env.step_count >= self.env.engine.length
+        return before, observation, "shelter", alive and not self.env.player.health <= 0, f"shelter: {'survived the night' if alive else 'died'}", True
+
+    def _creatures_near(self, radius: int = 4) -> bool:
+        """Zombies linger after a night: wait for them to thin out before leaving a shelter."""
+        px, py = self.scene.pos
+        return any(
+            getattr(obj, "semantic_kind", None) == "zombie" and abs(int(obj.pos[0]) - px) + abs(int(obj.pos[1]) - py) <= radius
+            for obj in self.env.engine.world.objects
+        )
+
+    def _is_night(self) -> bool:
+        return self.env.engine.daylight < state_facts.NIGHT_BELOW
+
+    def _open(self, cell) -> bool:
+        """A cell a creature could come from: ground creatures walk on, not held by a plant."""
+        material, obj = self.env.engine.world[cell]
+        return material in self.scene.beliefs.walkable and getattr(obj, "semantic_kind", None) not in ("plant", "ripe_plant")
+
+    def _open_sides(self, at=None) -> list[str]:
+        x, y = at or self.scene.pos
+        return [d for d, (dx, dy) in DIRECTIONS.items() if self._open((x + dx, y + dy))]
+
+    def _nook(self) -> tuple[int, int] | None:
+        """The reachable seen cell with the fewest sides open to creatures (ties: the nearest);
+        a side never seen counts as open."""
+        import numpy as np
+
+        dist = self.scene.distances()
+        width, height = self.scene.area
+        best = None
+        for x, y in np.argwhere((dist >= 0) & (dist <= NOOK_RADIUS)):
+            cell = (int(x), int(y))
+            if not (0 < cell[0] < width - 1 and 0 < cell[1] < height - 1):
+                continue
+            sides = 0
+            for dx, dy in DIRECTIONS.values():
+                side = (cell[0] + dx, cell[1] + dy)
+                sides += (not self.scene.seen[side]) or self._open(side)
+            key = (sides, int(dist[cell]), cell)
+            if best is None or key < best:
+                best = key
+        return None if best is None else best[2]
+
+    def _facing(self) -> str:
+        fx, fy = self.env.player.facing
+        return next(d for d, v in DIRECTIONS.items() if v == (fx, fy))
+
+    def _wall_up(self) -> None:
+        """Place stones on open sides: the one faced, and any whose opposite side lets the player
+        step out and back to face it."""
+        opposite = {"left": "right", "right": "left", "up": "down", "down": "up"}
+        for _ in range(4):
+            if self.env.done or self._left() <= 0 or self.env.player.inventory["stone"] <= 0:
+                return
+            sides = [d for d in self._open_sides() if self.env.engine.world[self._cell(d)][1] is None]
+            if not sides:
+                return
+            home = self.scene.pos
+            if self._facing() in sides:
+                self.primitive("place_stone")
+                continue
+            for d in sides:
+                back = opposite[d]
+                if back in self._open_sides():
+                    self.primitive(f"move_{back}")
+                    if self.scene.pos != home and not self.env.done:
+                        self.primitive(f"move_{d}")
+                    if self.scene.pos == home and self._facing() == d:
+                        self.primitive("place_stone")
+                    break
+            else:
+                return
+
+    def _cell(self, direction: str) -> tuple[int, int]:
+        dx, dy = DIRECTIONS[direction]
+        return (self.scene.pos[0] + dx, self.scene.pos[1] + dy)
+
+    def _adjacent_creature(self) -> str | None:
+        for d in DIRECTIONS:
+            obj = self.env.engine.world[self._cell(d)][1]
+            if obj is not None and getattr(obj, "semantic_kind", None) in CREATURES:
+                return d
+        return None
+
+    def _fight(self, direction: str) -> None:
+        self.primitive(f"move_{direction}")
+        for _ in range(MAX_HITS):
+            if self.env.done or self._left() <= 0 or self.env.engine.world[self._cell(direction)][1] is None:
+                return
+            self.primitive("do")
+
+    def _unwall(self) -> None:
+        """In the morning, open the way out again by mining a stone placed around (if the player can)."""
+        if self.env.done or self._left() <= 0 or self._open_sides():
+            return
+        for d in DIRECTIONS:
+            if self.env.engine.world[self._cell(d)][0] == "stone":
+                self.primitive(f"move_{d}")
+                self.primitive("do")
+                if self._open_sides():
+                    return
+
     # ------------------------------------------------------------------ navigation
 
     def plan_length(self, target: str) -> int | None:
@@ -314,7 +459,7 @@ def _parse_action(action: str) -> tuple[str, str | None]:
         "attack": CREATURE_KINDS, "eat": EATABLE_TARGETS, "go_to": MATERIALS + CREATURE_KINDS,
         "move": tuple(DIRECTIONS),
     }
-    if name in ("sleep", "do", "noop") and not args:
+    if name in ("sleep", "do", "noop", "shelter") and not args:
         return name, None
     if name in allowed and len(args) == 1:
         if args[0] not in allowed[name]:

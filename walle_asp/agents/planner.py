@@ -21,6 +21,8 @@ from .beliefs import RecipeBook
 CREATURES = ("cow", "zombie", "skeleton")
 DEFAULT_PLACEABLE = ("grass", "sand", "path")
 EXPLORE = "explore"
+SHELTER_STONES = 3
+"""Stones kept for walling up a nook at night (the shelter skill); sleeping happens there."""
 MAX_DEPTH = 7
 MAX_COST = 10_000.0
 
@@ -124,8 +126,8 @@ class Planner:
                 out.append(f"do(attack({what}))")
             elif kind == "eat":
                 out.append(f"do(eat({what}))")
-            elif a == "wake_up" and view.count("energy") < 9 and not view.has("night"):
-                out.append("do(sleep)")
+        if view.count("stone") < SHELTER_STONES:
+            out.append(f"have(stone,{SHELTER_STONES})")
         return out
 
     def _survival(self, view: View) -> Step | None:
@@ -135,13 +137,14 @@ class Planner:
             if view.has(f"sees({enemy})") and view.count("health") < 9 and action not in self._blocked and action not in self.book.impossible:
                 if view.has(f"facing({enemy})") or view.has(f"reachable({enemy})"):
                     return Step(action, 2, "survive: defend")
+        if view.has("night") and "shelter" not in self._blocked:
+            return Step("shelter", 1, "survive: the night")
         for vital in ("drink", "food"):
             if view.count(vital) <= self.low:
                 step = self._solve(view, f"have({vital},{view.count(vital) + 1})", frozenset(), 0)
                 if step is not None and step.action not in ("", EXPLORE):
                     return Step(step.action, step.cost, f"survive: {vital}")
-        tired = view.count("energy") <= (1 if view.has("night") else self.low)
-        if tired and "sleep" not in self.book.impossible and "sleep" not in self._blocked:
+        if view.count("energy") <= 1 and not view.has("night") and "sleep" not in self.book.impossible and "sleep" not in self._blocked:
             return Step("sleep", 1, "survive: energy")
         return None
 

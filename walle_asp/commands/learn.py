@@ -14,7 +14,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     src.add_argument("--world", help="a Mars preset name or a world.yaml path")
     src.add_argument("--transitions", nargs="+", metavar="T.jsonl", help="learn from recorded transitions instead")
     p.add_argument("--episodes", type=int, default=5, help="episodes to explore, one iteration each (default 5)")
-    p.add_argument("--steps", type=int, default=400, help="primitive steps per episode (default 400)")
+    p.add_argument("--steps", type=int, default=1000, help="primitive steps per episode (default 1000, as in Mars)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--iterations", type=int, default=None, help="stop after this many iterations")
     p.add_argument("--patience", type=int, default=None, help="stop when the cover rate has not risen for this many iterations")
