@@ -31,7 +31,7 @@ from .engine import DIRECTIONS
 from .env import MarsEnv
 from .scene import Beliefs, Scene
 from .skills import CREATURES, Skills
-from .state import facing_of
+from .state import NIGHT_BELOW, facing_of
 from .world import MAKEABLE, MATERIALS, PLACEABLE, World, load_world
 
 log = logging.getLogger(__name__)
@@ -100,6 +100,7 @@ class Explorer:
         self.rng = random.Random(episode_seed(self.seed, episode))
         self.skills.begin_episode(episode_seed(self.seed, episode), episode)
         self.used = 0
+        self.shelter_failed_at = -1
         self.cooling: dict[str, int] = {}
         self.goal: tuple | None = None
         self.goal_age = 0
@@ -126,6 +127,8 @@ class Explorer:
             result = self.skills.run(action, max_steps=self.left() - 1)
             self.used += result.steps
             t = result.transition
+            if action == "shelter" and not t.success:
+                self.shelter_failed_at = self.env.engine.step_count // 50
             self.transitions.append(t)
             self.seen[(t.action, t.success)] += 1
             if t.action.startswith("go_to(") and not t.success and t.stochastic:
@@ -211,6 +214,8 @@ class Explorer:
 
     def _survival(self) -> str | None:
         inv = self.env.player.inventory
+        if self.env.engine.daylight < NIGHT_BELOW and self.shelter_failed_at != self.env.engine.step_count // 50:
+            return "shelter"
         reachable = self._reachable()
         for kind in self._threats_close():
             spec = self.world.npc_objects[kind]

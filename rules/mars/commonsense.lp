@@ -227,22 +227,22 @@ effect(r_cs_place_stone_uses_stone,T,lost(stone,1)) :- occurs(T,place(stone)), n
 % r_cs_place_table_uses_wood: placing a table uses 2 wood
 effect(r_cs_place_table_uses_wood,T,lost(wood,2)) :- occurs(T,place(table)), not failed(T).
 
-% r_cs_collect_coal_leaves_path: collecting coal leaves path in front (unless a creature steps in)
+% r_cs_collect_coal_leaves_path: collecting coal leaves path in front unless a creature steps in (p 0.9)
 may(r_cs_collect_coal_leaves_path,T,becomes(facing(path))) :- occurs(T,collect(coal)), not failed(T).
 
-% r_cs_collect_diamond_leaves_path: collecting diamond leaves path in front (unless a creature steps in)
+% r_cs_collect_diamond_leaves_path: collecting diamond leaves path in front unless a creature steps in (p 0.9)
 may(r_cs_collect_diamond_leaves_path,T,becomes(facing(path))) :- occurs(T,collect(diamond)), not failed(T).
 
 % r_cs_collect_grass_may_give_sapling: collecting grass sometimes gives 1 sapling (p 0.1)
 may(r_cs_collect_grass_may_give_sapling,T,gained(sapling,1)) :- occurs(T,collect(grass)), not failed(T).
 
-% r_cs_collect_iron_leaves_path: collecting iron leaves path in front (unless a creature steps in)
+% r_cs_collect_iron_leaves_path: collecting iron leaves path in front unless a creature steps in (p 0.9)
 may(r_cs_collect_iron_leaves_path,T,becomes(facing(path))) :- occurs(T,collect(iron)), not failed(T).
 
-% r_cs_collect_stone_leaves_path: collecting stone leaves path in front (unless a creature steps in)
+% r_cs_collect_stone_leaves_path: collecting stone leaves path in front unless a creature steps in (p 0.9)
 may(r_cs_collect_stone_leaves_path,T,becomes(facing(path))) :- occurs(T,collect(stone)), not failed(T).
 
-% r_cs_collect_tree_leaves_grass: collecting tree leaves grass in front (unless a creature steps in)
+% r_cs_collect_tree_leaves_grass: collecting tree leaves grass in front unless a creature steps in (p 0.9)
 may(r_cs_collect_tree_leaves_grass,T,becomes(facing(grass))) :- occurs(T,collect(tree)), not failed(T).
 
 % r_cs_collect_water_gives_drink: collecting water gives drink

@@ -24,7 +24,7 @@ from collections import Counter, defaultdict
 from collections.abc import Sequence
 
 from ..records import Provenance, Rule, Transition
-from .failures import Candidate, _slug
+from .failures import Candidate, _slug, drifting_items
 from .literals import Literal, ModeBias, StateView, fluent_name, view_of
 
 MIN_OBSERVED = 2
@@ -64,23 +64,13 @@ def _words(effect: str) -> str:
     return f"{'makes' if kind == 'becomes' else 'ends'} {rest}"
 
 
-def _drifting(rows_by_action: dict[str, list[tuple[StateView, StateView]]], passive: Sequence[str]) -> set[str]:
-    """Items that change while the player does nothing that should change them."""
-    out = set()
-    for action, rows in rows_by_action.items():
-        if action.split("(", 1)[0] in passive:
-            for before, after in rows:
-                out.update(_item(e) for e in inventory_changes(before, after))
-    return out
-
-
 def effect_candidates(transitions: Sequence[Transition], bias: ModeBias = ModeBias(), *, learner: str = "symbolic") -> list[Candidate]:
     rows_by_action: dict[str, list[tuple[StateView, StateView]]] = defaultdict(list)
     for t in transitions:
         if t.success and t.after:
             after = view_of(Transition(id=t.id, before=t.after, action=t.action, success=True))
             rows_by_action[t.action].append((view_of(t), after))
-    drifting = _drifting(rows_by_action, bias.passive_actions)
+    drifting = drifting_items(transitions, bias)
     background: Counter = Counter()
     total = 0
     for rows in rows_by_action.values():

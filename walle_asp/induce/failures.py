@@ -106,6 +106,16 @@ def _merge_equal(literals: list[Literal], cover: dict[Literal, tuple[int, int]],
     return sorted(best.values(), key=lambda lit: lit.sort_key)
 
 
+def drifting_items(transitions: Sequence[Transition], bias: ModeBias) -> set[str]:
+    """Items whose count changes during the passive actions (navigation): they drift on their own."""
+    out = set()
+    for t in transitions:
+        if t.action_name in bias.passive_actions and t.after:
+            before, after = view_of(t), view_of(Transition(id="after", before=t.after, action=t.action, success=True))
+            out.update(i for i in set(before.counts) | set(after.counts) if before.counts.get(i, 0) != after.counts.get(i, 0))
+    return out
+
+
 def _weight(literals: Sequence[Literal], consumed: dict[str, int]) -> int:
     """The size selection minimises: two per literal, plus one unless every literal is a count the
     action is seen to use up (an action that uses two diamonds cannot succeed with fewer: of the
@@ -140,6 +150,7 @@ def failure_candidates(
 ) -> list[Candidate]:
     views = [view_of(t) for t in transitions]
     items = sorted({i for v in views for i in v.counts})
+    drifting = drifting_items(transitions, bias)
     by_action: dict[str, list[int]] = defaultdict(list)
     for i, t in enumerate(transitions):
         by_action[t.action].append(i)
@@ -160,7 +171,7 @@ def failure_candidates(
             if len(fail_pos) < bias.min_unexplained:
                 continue
             found.append(((), fail_mask))
-        lits = candidate_literals(views, [idx[p] for p in fail_pos], bias, items)
+        lits = candidate_literals(views, [idx[p] for p in fail_pos], bias, items, drifting)
         cover = {}
         for lit in lits:
             bits = _bits(views, lit, idx)

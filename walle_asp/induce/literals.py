@@ -148,15 +148,25 @@ def fluent_name(fact: str) -> str:
     return fact.split("(", 1)[0]
 
 
-def candidate_literals(views: Sequence[StateView], failures: Iterable[int], bias: ModeBias, items: Iterable[str]) -> list[Literal]:
-    """Literals true in at least one failure of the action (the others can cover nothing)."""
+def candidate_literals(views: Sequence[StateView], failures: Iterable[int], bias: ModeBias, items: Iterable[str], drifting: Iterable[str] = ()) -> list[Literal]:
+    """Literals true in at least one failure of the action (the others can cover nothing).
+
+    A drifting item (a vital that time wears down) only appears at its cap, ``N >= max``: what
+    such a count says between its bounds is mostly the time of day, a coincidence a rule would
+    only pretend to explain (sleeping at full energy is the case it keeps)."""
     failures = list(failures)
+    drifting = set(drifting)
     out: set[Literal] = set()
     fluents_seen = set().union(*(v.fluents for v in views)) if views else set()
+    cap = {item: max((v.counts.get(item, 0) for v in views), default=0) for item in drifting}
     for i in failures:
         v = views[i]
         for item in items:
             c = v.counts.get(item, 0)
+            if item in drifting:
+                if "holds_at_least" in bias.count_families and cap[item] > 0 and c >= cap[item]:
+                    out.add(Literal("holds_at_least", item, cap[item]))
+                continue
             if "lacks" in bias.count_families:
                 out.update(Literal("lacks", item, k) for k in range(c + 1, bias.max_count + 1))
             if "holds_at_least" in bias.count_families:
