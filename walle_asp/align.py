@@ -206,9 +206,15 @@ class Aligner:
                 bad = {r.id for r in report.rules if r.contradicts}
                 effect_rules = [r for r in fresh if r.id not in bad]
 
-        # 7. the new model
+        # 7. the new model. An effect rule of the prior guarded by "not failed(T)" may only now fire
+        # (a failure rule that hid it was refuted): effect rules are judged again in the new model.
         rules = survivors + selected_rules + effect_rules
         final_report = check([self._ruleset(rules)], buffer, explain=False)
+        wrong = {r.id for r in final_report.rules if r.contradicts and r.kind in ("effect", "may")}
+        if wrong:
+            rules = [r for r in rules if r.id not in wrong]
+            survivors = [r for r in survivors if r.id not in wrong]
+            final_report = check([self._ruleset(rules)], buffer, explain=False)
         self.model = self._ruleset(_with_stats(rules, final_report, covers))
         cover_buffer, _ = cover_rate(prior_report, final_report, buffer)
         entry = IterationLog(

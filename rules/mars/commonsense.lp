@@ -253,3 +253,15 @@ may(r_cs_drink_water_gives_drink,T,gained(drink,1)) :- occurs(T,drink(water)), n
 
 % r_cs_eat_cow_gives_food: eating a cow gives food
 may(r_cs_eat_cow_gives_food,T,gained(food,6)) :- occurs(T,eat(cow)), not failed(T).
+
+% r_cs_place_furnace_faced: a placed furnace is what one faces (p 0.9)
+may(r_cs_place_furnace_faced,T,becomes(facing(furnace))) :- occurs(T,place(furnace)), not failed(T).
+
+% r_cs_place_furnace_in_front: a placed furnace stands in front, so it is near (p 0.9)
+may(r_cs_place_furnace_in_front,T,becomes(near(furnace))) :- occurs(T,place(furnace)), not failed(T).
+
+% r_cs_place_table_faced: a placed table is what one faces (p 0.9)
+may(r_cs_place_table_faced,T,becomes(facing(table))) :- occurs(T,place(table)), not failed(T).
+
+% r_cs_place_table_in_front: a placed table stands in front, so it is near (p 0.9)
+may(r_cs_place_table_in_front,T,becomes(near(table))) :- occurs(T,place(table)), not failed(T).

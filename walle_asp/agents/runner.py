@@ -105,7 +105,9 @@ def _prior_rules() -> RuleSet:
 class AgentRun:
     """One agent over a sequence of episodes in one world (learning carries across episodes)."""
 
-    def __init__(self, spec: AgentSpec, world: str, *, steps: int = 1000, seed: int = 0, prior: RuleSet | None = None):
+    def __init__(self, spec: AgentSpec, world: str, *, steps: int = 1000, seed: int = 0, prior: RuleSet | None = None, rules: RuleSet | None = None):
+        """``prior``: the common-sense rules the planner believes (and WALL-E's starting model);
+        ``rules``: WALL-E's starting model instead, e.g. rules learnt earlier (it goes on learning)."""
         from ..envs.mars.env import MarsEnv
         from ..envs.mars.scene import Beliefs, Scene
         from ..envs.mars.skills import Skills
@@ -129,8 +131,9 @@ class AgentRun:
 
             self.rules = ground_truth(self.world)
         elif spec.kind == "walle":
-            self.aligner = Aligner(self.prior, AlignConfig(budget=spec.budget), RuleFileHeader(learner="walle-asp agent", env="mars", world=self.world.name))
-            self.rules = self.prior
+            start = rules or self.prior
+            self.aligner = Aligner(start, AlignConfig(budget=spec.budget), RuleFileHeader(learner="walle-asp agent", env="mars", world=self.world.name))
+            self.rules = start
         self.model: WorldModel | None = None
         self.kg: KnowledgeGraph | None = None
         self._rebuild([])
