@@ -277,7 +277,7 @@ class Skills:
             return before, observation, "shelter", False, "shelter: it is not night", False
         cell = self._nook()
         if cell is None:
-            return before, observation, "shelter", False, "shelter: no nook known", False
+            return before, observation, "shelter", False, "shelter: no nook known", True
         for move in self.scene.path_to(cell) or ():
             if self.env.done or self._left() <= 1:
                 break

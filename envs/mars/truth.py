@@ -121,6 +121,8 @@ def _general(r: _Rules, energy_max: int) -> None:
           "may(r_go_to_faces,T,becomes(facing(X))) :- occurs(T,go_to(X)), not failed(T), not holds(T,facing(X)).")
     r.add("r_do_boundary", "fail", "there is nothing to mine beyond the map",
           "fails(r_do_boundary,T) :- occurs(T,do), holds(T,facing(boundary)).")
+    r.add("r_shelter_day", "fail", "there is no night to shelter from in daylight",
+          "fails(r_shelter_day,T) :- occurs(T,shelter), not holds(T,night).")
 
 
 def _mining(r: _Rules) -> None:

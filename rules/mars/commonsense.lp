@@ -143,6 +143,9 @@ fails(r_cs_place_table_needs_wood,T) :- occurs(T,place(table)), count(T,wood,N),
 % r_cs_place_table_where: a table can only be placed on grass, sand, path
 fails(r_cs_place_table_where,T) :- occurs(T,place(table)), holds(T,facing(M)), not cs_place_on(table,M).
 
+% r_cs_shelter_day: there is no night to shelter from in daylight
+fails(r_cs_shelter_day,T) :- occurs(T,shelter), not holds(T,night).
+
 % r_cs_sleep_rested: sleeping is refused at full energy
 fails(r_cs_sleep_rested,T) :- occurs(T,sleep), count(T,energy,N), N >= 9.
 

@@ -92,7 +92,7 @@ def action_universe(world) -> list[str]:
     out = {f"collect({m})" for m in MATERIALS} | {f"drink({m})" for m in MATERIALS}
     out |= {f"place({x})" for x in PLACEABLE} | {f"make({x})" for x in MAKEABLE}
     out |= {f"attack({c})" for c in ("cow", "zombie", "skeleton")} | {f"eat({c})" for c in ("cow", "zombie", "skeleton", "plant")}
-    out.add("sleep")
+    out.update(("sleep", "shelter"))
     return sorted(out)
 
 
