@@ -24,30 +24,12 @@ from pathlib import Path
 import clingo.ast as A
 import networkx as nx
 
+from .astwalk import ground_text, walk
 from .glosses import chance_of
 from .records import RuleFileHeader, RuleSet, Transition, atomic_write_text
 from .solver import Source, parse_ast
 
 EDGE_KINDS = ("requires", "needs_nearby", "consumes", "produces", "collected_from")
-
-
-def _walk(node):
-    yield node
-    for key in node.child_keys:
-        child = getattr(node, key)
-        if isinstance(child, A.AST):
-            yield from _walk(child)
-        elif child is not None:
-            for item in child:
-                if isinstance(item, A.AST):
-                    yield from _walk(item)
-
-
-def _ground(term: A.AST) -> str | None:
-    """The term's text when it has no variable."""
-    if any(n.ast_type == A.ASTType.Variable for n in _walk(term)):
-        return None
-    return str(term)
 
 
 class KnowledgeGraph:
@@ -148,9 +130,9 @@ def _ground_actions(rulesets: Sequence[RuleSet]) -> set[str]:
     for rs in rulesets:
         for rule in rs.rules:
             def visit(stm: A.AST) -> None:
-                for n in _walk(stm):
+                for n in walk(stm):
                     if n.ast_type == A.ASTType.SymbolicAtom and n.symbol.ast_type == A.ASTType.Function and n.symbol.name == "occurs" and len(n.symbol.arguments) == 2:
-                        text = _ground(n.symbol.arguments[1])
+                        text = ground_text(n.symbol.arguments[1])
                         if text:
                             found.add(text)
             parse_ast(Source(rule.id, rule.clause), visit)

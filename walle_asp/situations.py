@@ -23,52 +23,20 @@ from __future__ import annotations
 
 import gc
 from bisect import bisect_right
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
 
 import clingo
 import clingo.ast as A
 
-from .facts import asp_string
+from .astwalk import COMPARISONS, FLIPPED, atoms, walk
 from .records import Rule, RuleSet, Transition
 from .solver import Source, parse_ast
-
-_COMPARISONS = {
-    A.ComparisonOperator.LessThan: "<",
-    A.ComparisonOperator.LessEqual: "<=",
-    A.ComparisonOperator.GreaterThan: ">",
-    A.ComparisonOperator.GreaterEqual: ">=",
-    A.ComparisonOperator.Equal: "=",
-    A.ComparisonOperator.NotEqual: "!=",
-}
-_FLIP = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "=": "=", "!=": "!="}
-
 
 def _cuts(op: str, k: int) -> set[int]:
     """Values where the truth of ``N op k`` can change, as the first value of a new interval."""
     return {"<": {k}, ">=": {k}, "<=": {k + 1}, ">": {k + 1}, "=": {k, k + 1}, "!=": {k, k + 1}}[op]
-
-
-def _walk(node: A.AST):
-    yield node
-    for key in node.child_keys:
-        child = getattr(node, key)
-        if isinstance(child, A.AST):
-            yield from _walk(child)
-        elif child is not None:
-            for item in child:
-                if isinstance(item, A.AST):
-                    yield from _walk(item)
-
-
-def _atoms(node: A.AST, name: str, arity: int) -> list[A.AST]:
-    out = []
-    for n in _walk(node):
-        if n.ast_type == A.ASTType.SymbolicAtom and n.symbol.ast_type == A.ASTType.Function:
-            if n.symbol.name == name and len(n.symbol.arguments) == arity:
-                out.append(n.symbol)
-    return out
 
 
 def _int(term: A.AST) -> int | None:
@@ -122,20 +90,20 @@ def _count_usage(stm: A.AST, view: _ClauseView, exact: set[str], cuts: dict[str,
     simple = True
     comparisons: dict[str, list[tuple[str, int]]] = {}
     other_uses: dict[str, int] = {}
-    for n in _walk(stm):
+    for n in walk(stm):
         if n.ast_type == A.ASTType.Comparison:
             guards = list(n.guards)
             if len(guards) == 1:
-                left, op, right = n.term, _COMPARISONS[guards[0].comparison], guards[0].term
+                left, op, right = n.term, COMPARISONS[guards[0].comparison], guards[0].term
                 if left.ast_type == A.ASTType.Variable and _int(right) is not None:
                     comparisons.setdefault(left.name, []).append((op, _int(right)))
                     continue
                 if right.ast_type == A.ASTType.Variable and _int(left) is not None:
-                    comparisons.setdefault(right.name, []).append((_FLIP[op], _int(left)))
+                    comparisons.setdefault(right.name, []).append((FLIPPED[op], _int(left)))
                     continue
         if n.ast_type == A.ASTType.Variable:
             other_uses[n.name] = other_uses.get(n.name, 0) + 1
-    for atom in _atoms(stm, "count", 3):
+    for atom in atoms(stm, "count", 3):
         item, value = atom.arguments[1], atom.arguments[2]
         if item.ast_type == A.ASTType.SymbolicTerm and item.symbol.type == clingo.SymbolType.Function and not item.symbol.arguments:
             name = item.symbol.name
@@ -173,16 +141,16 @@ def _rule_analysis(kind: str, clause: str) -> tuple[tuple[_ClauseView, ...], fro
         if stm.ast_type != A.ASTType.Rule:
             return
         for b in stm.body:
-            for n in _walk(b):
+            for n in walk(b):
                 if n.ast_type == A.ASTType.SymbolicAtom and n.symbol.ast_type == A.ASTType.Function:
                     body.add((n.symbol.name, len(n.symbol.arguments)))
         view = _ClauseView(reads_after=kind in ("effect", "may"), aux=kind == "aux")
         for lit in stm.body:
             if lit.ast_type == A.ASTType.Literal and lit.sign == A.Sign.NoSign:
-                view.occurs.extend(a.arguments[1] for a in _atoms(lit, "occurs", 2))
+                view.occurs.extend(a.arguments[1] for a in atoms(lit, "occurs", 2))
         if kind == "aux":
             view.occurs = []
-        view.holds = [a.arguments[1] for a in _atoms(stm, "holds", 2)]
+        view.holds = [a.arguments[1] for a in atoms(stm, "holds", 2)]
         for pattern in view.holds:
             if pattern.ast_type == A.ASTType.Function and pattern.name == "has":
                 first = pattern.arguments[0] if pattern.arguments else None
