@@ -7,18 +7,21 @@ action universe (what the MPC loop asks); a plan is ``--horizon`` consecutive ac
 episode from the state before the first. Each rule set (the shipped common-sense prior and
 each world's ground truth, or ``--rules``) is timed two ways on the same workload:
 
-* ``multishot``: :class:`walle_asp.worldmodel.WorldModel`, one grounded one-step program reused by
-  assumptions. ``cold`` is the first pass (the universe of fluents grows and the program is
-  grounded again); ``warm`` repeats the workload once the universe has grown.
+* ``multishot``: :class:`walle_asp.worldmodel.WorldModel`, one grounded one-step program per action
+  reused by assumptions. ``warm`` times every call through a solve (the step cache off, each
+  action's program grounded); ``cold`` is a fresh model's first pass with its defaults (the
+  universe of fluents grows, programs are grounded, the step cache answers repeats).
+  ``mpc`` is what the MPC loop does: check a pair, then predict the same pair (the cache's hit).
 Plans are made per rule set: from recorded states, a seeded random walk over the actions the model
 predicts to succeed (in the states it predicts); a third of them end, after a random number of
 steps, in an action predicted to fail, so that verification stops early as well as late.
 
-* ``seeded_universe``: the world model built with every Mars fluent and action up front, so
-  that it grounds once (the first pass, cold, without the regroundings).
+* ``seeded_universe``: the world model built with the worlds' whole vocabulary
+  (:func:`walle_asp.envs.mars.vocabulary.mars_vocabulary`), so that it grounds each action once.
 * ``scratch``: a fresh :class:`walle_asp.solver.Session` per call with the state and the plan as
   facts (``encodings/plan.lp`` grounded for the whole plan at once), without the explanation rules
   the world model adds, so it does less work per call than the world model.
+* ``breakdown``: where a warm verification step's time goes (reads the model's internals).
 
 Both must agree on every verdict and on the failing step (the exit code is 1 otherwise).
 
@@ -43,8 +46,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from walle_asp.agents.runner import action_universe  # noqa: E402
 from walle_asp.envs.mars.explore import explore  # noqa: E402
 from walle_asp.envs.mars.truth import ground_truth  # noqa: E402
-from walle_asp.envs.mars.scene import CREATURE_KINDS  # noqa: E402
-from walle_asp.envs.mars.world import ITEMS, MATERIALS, load_world  # noqa: E402
+from walle_asp.envs.mars.vocabulary import mars_vocabulary  # noqa: E402
+from walle_asp.envs.mars.world import ITEMS, load_world  # noqa: E402
 from walle_asp.kg import build  # noqa: E402
 from walle_asp.learning import default_prior  # noqa: E402
 from walle_asp.records import RuleSet, Transition  # noqa: E402
@@ -63,13 +66,18 @@ class Workload:
     checks: list[tuple[tuple[str, ...], str]]
     states: list[tuple[str, ...]]
     actions: list[str]
+    fluents: frozenset[str]
+    vocabulary: frozenset[str]
 
 
 def make_workload(worlds: list[str], episodes: int, steps: int, seed: int, n_checks: int) -> Workload:
     rng = random.Random(seed)
-    checks, states, actions = [], [], set()
+    checks, states, actions, fluents, vocabulary = [], [], set(), set(), set()
     for name in worlds:
         world = load_world(name)
+        world_fluents, world_actions = mars_vocabulary(world)
+        fluents |= world_fluents
+        vocabulary |= world_actions
         universe = action_universe(world) + ["go_to(tree)", "go_to(water)", "go_to(stone)", "go_to(cow)", "go_to(grass)"]
         actions |= set(universe)
         transitions: list[Transition] = explore(world, episodes=episodes, steps=steps, seed=seed)
@@ -78,7 +86,7 @@ def make_workload(worlds: list[str], episodes: int, steps: int, seed: int, n_che
             checks.append((t.before, rng.choice(universe)))
             states.append(t.before)
     rng.shuffle(checks)
-    return Workload(checks[:n_checks], states, sorted(actions))
+    return Workload(checks[:n_checks], states, sorted(actions), frozenset(fluents), frozenset(vocabulary))
 
 
 def make_plans(model: WorldModel, work: Workload, n_plans: int, horizon: int, seed: int) -> list[tuple[tuple[str, ...], list[str]]]:
@@ -166,114 +174,104 @@ def time_calls(fn, calls) -> tuple[list[float], list]:
     return seconds, answers
 
 
-def mars_vocabulary() -> set[str]:
-    """Every fluent a Mars state can hold."""
-    things = MATERIALS + CREATURE_KINDS
-    out = {f"has({i},{n})" for i in ITEMS for n in range(1, 10)} | {"sleeping", "night"}
-    out |= {f"near({m})" for m in MATERIALS} | {f"on({m})" for m in MATERIALS} | {f"sees({c})" for c in CREATURE_KINDS}
-    out |= {f"{k}({x})" for k in ("facing", "known", "reachable") for x in things} | {"facing(boundary)"}
-    return out
-
-
 def _seeded(rulesets: list[RuleSet], kg, work: Workload) -> dict:
-    """A world model whose universe is the Mars vocabulary and action universe from the start."""
-    actions = set(work.actions) | {f"go_to({x})" for x in MATERIALS + CREATURE_KINDS} | {f"move({d})" for d in ("left", "right", "up", "down")}
-    model = WorldModel(rulesets, kg=kg, fluents=mars_vocabulary(), actions=actions)
+    """A world model whose universe is the worlds' whole vocabulary from the start: a fresh model's
+    first pass, with its defaults."""
+    model = WorldModel(rulesets, kg=kg, fluents=set(work.fluents), actions=set(work.vocabulary))
     start = time.perf_counter()
     model.check(work.checks[0][0], work.checks[0][1])
     first = time.perf_counter() - start
-    before = model._grounded.get(1)
     cold, _ = time_calls(lambda s, a: model.check(s, a).ok, work.checks)
-    lp = model._grounded[1].session.control.statistics["problem"]["lp"]
+    used = {a for _, a in work.checks}
     return {
         "first_call_ms": round(1000 * first, 3),
         "cold": summary_ms(cold),
-        "groundings_after_the_first": int(model._grounded.get(1) is not before),
-        "program": {"fluents": len(model.fluents), "atoms": int(lp["atoms"]), "rules": int(lp["rules"])},
+        "groundings": model.groundings,
+        "groundings_after_the_first": model.groundings - len(used),
+        "program": {"fluents": len(model.fluents), **_program_size(model)},
     }
 
 
-def _is_count_of_known_item(fluent: str, model: WorldModel) -> bool:
-    if not fluent.startswith("has("):
-        return False
-    item, _, n = fluent[4:-1].rpartition(",")
-    known = {f[4:].split(",", 1)[0] for f in model.fluents if f.startswith("has(")}
-    return item in known and n.isdigit() and 1 <= int(n) <= model.max_count
+def _program_size(model: WorldModel) -> dict:
+    """Median and largest atoms and rules over the model's grounded action programs."""
+    sizes = [p.session.control.statistics["problem"]["lp"] for p in model._programs.values()]
+    atoms, rules = [int(s["atoms"]) for s in sizes], [int(s["rules"]) for s in sizes]
+    return {"programs": len(sizes), "atoms": int(statistics.median(atoms)), "atoms_max": max(atoms), "rules": int(statistics.median(rules))}
 
 
-def _breakdown(model: WorldModel, checks, rulesets: list[RuleSet]) -> dict:
-    """Where a warm check's time goes (reads the grounded program: this is profiling).
+def _verify_steps(model: WorldModel, plans) -> list[tuple[tuple[str, ...], str]]:
+    """The (state, action) pairs a verification of ``plans`` solves."""
+    pairs = []
+    for state, plan in plans:
+        report = model.verify(state, plan)
+        pairs += list(zip(report.states, plan))
+    return pairs
 
-    ``solve``: clingo's solve with the assumptions already built, the shown symbols fetched;
-    ``symbol_strings``: turning those symbols into strings; ``solve_one_action_universe``: the
-    same solve in a program grounded for a single action (what per-action programs would cost)."""
-    g = model._grounded[1]
-    control = g.session.control
-    total, solve, strings = [], [], []
-    for state, action in checks:
+
+def _breakdown(model: WorldModel, plans) -> dict:
+    """Where a warm verification step's time goes (reads the model's internals: this is profiling).
+
+    ``assumptions``: the assumption array for the state; ``solve``: clingo's solve, the shown
+    symbols fetched; ``parse``: reading the shown symbols through the program's cache; the rest
+    is the Python around them (canonical state, universe check, the report)."""
+    steps = _verify_steps(model, plans)
+    step, build, solve, parse = [], [], [], []
+    for state, action in steps:
         start = time.perf_counter()
-        model.check(state, action)
-        total.append(time.perf_counter() - start)
-        true = {g.init[f] for f in state if f in g.init} | {g.plan[(action, 1)]}
-        assumptions = [lit if lit in true else -lit for lit in g.externals]
+        model._step(state, action)
+        step.append(time.perf_counter() - start)
+        g = model._program(action, state)
         start = time.perf_counter()
-        with control.solve(assumptions=assumptions, yield_=True) as handle:
-            symbols = [m.symbols(shown=True) for m in handle][-1]
+        assumptions = g.assumptions(state)
+        build.append(time.perf_counter() - start)
+        start = time.perf_counter()
+        symbols = g.session.solve(assumptions=assumptions).model
         solve.append(time.perf_counter() - start)
         start = time.perf_counter()
-        [str(x) for x in symbols]
-        strings.append(time.perf_counter() - start)
-    action = max({a for _, a in checks}, key=[a for _, a in checks].count)
-    single = WorldModel(rulesets)
-    single.fluents |= model.fluents
-    single.actions = {action}
-    single.check(checks[0][0], action)
-    g1 = single._grounded[1]
-    one = []
-    for state, _ in checks:
-        true = {g1.init[f] for f in state if f in g1.init} | {g1.plan[(action, 1)]}
-        assumptions = [lit if lit in true else -lit for lit in g1.externals]
-        start = time.perf_counter()
-        with g1.session.control.solve(assumptions=assumptions, yield_=True) as handle:
-            [m.symbols(shown=True) for m in handle]
-        one.append(time.perf_counter() - start)
-    lp = control.statistics["problem"]["lp"]
-    lp1 = g1.session.control.statistics["problem"]["lp"]
-    med = lambda v: round(1000 * statistics.median(v), 3)  # noqa: E731
+        [g.shown[s] for s in symbols]
+        parse.append(time.perf_counter() - start)
+    verify, _ = time_calls(lambda s, p: model.verify(s, p), plans)
+    med = lambda v: round(1000 * statistics.median(v), 4)  # noqa: E731
     return {
-        "check_ms": med(total),
+        "step_ms": med(step),
+        "assumptions_ms": med(build),
         "solve_ms": med(solve),
-        "symbol_strings_ms": med(strings),
-        "python_rest_ms": round(med(total) - med(solve) - med(strings), 3),
-        "program": {"actions": len(model.actions), "fluents": len(model.fluents), "externals": len(g.externals), "atoms": int(lp["atoms"]), "rules": int(lp["rules"])},
-        "solve_one_action_universe_ms": med(one),
-        "program_one_action": {"action": action, "atoms": int(lp1["atoms"]), "rules": int(lp1["rules"])},
+        "parse_ms": med(parse),
+        "python_rest_ms": round(med(step) - med(build) - med(solve) - med(parse), 4),
+        "verify_python_per_step_ms": round(1000 * (sum(verify) - sum(step)) / max(1, len(steps)), 4),
+        "externals": len(next(iter(model._programs.values())).position),
+        "program": _program_size(model),
     }
 
 
 def bench_ruleset(label: str, rulesets: list[RuleSet], work: Workload, n_plans: int, horizon: int, seed: int) -> dict:
     kg = build(rulesets, actions=work.actions)
-    model = WorldModel(rulesets, kg=kg)
-    groundings = {"total": 0, "count_only": 0}
+    cold_model = WorldModel(rulesets, kg=kg)
     grounding_seconds: list[float] = []
 
-    def check(state, action):
-        # profiling: how often the universe grows, and how often only by a count of an item already known
-        before = model._grounded.get(1)
-        new = set(state) - model.fluents
+    def cold_check(state, action):
+        before = cold_model.groundings
         start = time.perf_counter()
-        ok = model.check(state, action).ok
-        if model._grounded.get(1) is not before:
+        ok = cold_model.check(state, action).ok
+        if cold_model.groundings != before:
             grounding_seconds.append(time.perf_counter() - start)
-            groundings["total"] += 1
-            groundings["count_only"] += bool(new) and action in model.actions and all(_is_count_of_known_item(f, model) for f in new)
         return ok
 
-    cold, verdicts = time_calls(check, work.checks)
-    cold_groundings = dict(groundings)
-    groundings.update(total=0, count_only=0)
-    warm, _ = time_calls(check, work.checks)
-    warm_groundings = groundings["total"]
+    cold, verdicts = time_calls(cold_check, work.checks)
+    cold_groundings, cold_hits = cold_model.groundings, cold_model.cache_hits
+    used = {a for _, a in work.checks}
+
+    warm_model = WorldModel(rulesets, kg=kg, cache_size=0)
+    time_calls(lambda s, a: warm_model.check(s, a).ok, work.checks)
+    before = warm_model.groundings
+    warm, _ = time_calls(lambda s, a: warm_model.check(s, a).ok, work.checks)
+    warm_groundings = warm_model.groundings - before
+
+    mpc_model = WorldModel(rulesets, kg=kg)
+    time_calls(lambda s, a: mpc_model.check(s, a).ok, work.checks)
+    mpc_model._cache.clear()
+    mpc_check, _ = time_calls(lambda s, a: mpc_model.check(s, a).ok, work.checks)
+    mpc_predict, _ = time_calls(mpc_model.predict, work.checks)
 
     plans = make_plans(WorldModel(rulesets), work, n_plans, horizon, seed)
 
@@ -284,8 +282,8 @@ def bench_ruleset(label: str, rulesets: list[RuleSet], work: Workload, n_plans: 
         return verify
 
     model_verify_cold, _ = time_calls(verify_with(WorldModel(rulesets, kg=kg)), plans)
-    time_calls(verify_with(model), plans)  # grows the universe by the predicted states
-    model_verify, reports = time_calls(verify_with(model), plans)
+    time_calls(verify_with(warm_model), plans)  # grows the universe by the predicted states
+    model_verify, reports = time_calls(verify_with(warm_model), plans)
 
     scratch = Scratch(rulesets)
     scratch_check, scratch_verdicts = time_calls(lambda s, a: scratch.verify(s, [a])[0] is None, work.checks)
@@ -302,11 +300,13 @@ def bench_ruleset(label: str, rulesets: list[RuleSet], work: Workload, n_plans: 
             "multishot_warm": summary_ms(warm),
             "multishot_cold": {
                 **summary_ms(cold),
-                "groundings": cold_groundings["total"],
-                "groundings_for_a_new_count_only": cold_groundings["count_only"],
+                "groundings": cold_groundings,
+                "regroundings": cold_groundings - len(used),
+                "cache_hits": cold_hits,
                 "grounding_call_ms_mean": round(1000 * statistics.mean(grounding_seconds), 3) if grounding_seconds else 0.0,
             },
             "multishot_warm_groundings": warm_groundings,
+            "mpc": {"check": summary_ms(mpc_check), "predict_after_check": summary_ms(mpc_predict), "cache_hits": mpc_model.cache_hits},
             "scratch": summary_ms(scratch_check),
             "predicted_fail": sum(not v for v in verdicts),
         },
@@ -319,7 +319,7 @@ def bench_ruleset(label: str, rulesets: list[RuleSet], work: Workload, n_plans: 
             "per_solved_step_ms": round(1000 * sum(model_verify) / max(1, sum(steps_solved)), 3),
             "full_plans": sum(r[0] is None for r in reports),
         },
-        "breakdown": _breakdown(model, work.checks, rulesets),
+        "breakdown": _breakdown(warm_model, plans),
         "seeded_universe": _seeded(rulesets, kg, work),
         "disagreements": {"check": check_disagree, "verify": verify_disagree},
     }
@@ -343,16 +343,17 @@ def print_table(results: list[dict], work: Workload, horizon: int) -> None:
             cells = [f"{row[k]['median_ms']:9.3f} / {row[k]['p95_ms']:8.3f}" for k in ("multishot_warm", "multishot_cold", "scratch")]
             print(f"{r['rules']:28} {what:8} {cells[0]:>22} {cells[1]:>22} {cells[2]:>22}")
         c, v = r["check"], r["verify"]
-        cold, b = c["multishot_cold"], r["breakdown"]
-        print(f"{'':28} groundings: {cold['groundings']} in the cold pass ({cold['groundings_for_a_new_count_only']} only for a new count of a known item), "
-              f"{cold['grounding_call_ms_mean']} ms a call that grounds; {c['multishot_warm_groundings']} warm")
+        cold, b, mpc = c["multishot_cold"], r["breakdown"], c["mpc"]
+        print(f"{'':28} cold pass: {cold['groundings']} groundings ({cold['regroundings']} again as the universe grew), "
+              f"{cold['grounding_call_ms_mean']} ms a call that grounds, {cold['cache_hits']} cache hits; {c['multishot_warm_groundings']} groundings warm")
+        print(f"{'':28} mpc: check {mpc['check']['median_ms']} ms, then predict of the same pair {mpc['predict_after_check']['median_ms']} ms (cached)")
         print(f"{'':28} verify: {v['steps_checked_mean']} steps a plan on average, {v['full_plans']} plans run through, {v['per_solved_step_ms']} ms a solved step")
-        print(f"{'':28} a warm check: {b['check_ms']} ms = solve {b['solve_ms']} + symbol strings {b['symbol_strings_ms']} + other Python {b['python_rest_ms']}; "
-              f"program {b['program']['atoms']} atoms / {b['program']['rules']} rules for {b['program']['actions']} actions; "
-              f"grounded for {b['program_one_action']['action']} alone: {b['program_one_action']['atoms']} atoms, solve {b['solve_one_action_universe_ms']} ms")
+        print(f"{'':28} a warm step: {b['step_ms']} ms = assumptions {b['assumptions_ms']} + solve {b['solve_ms']} + parse {b['parse_ms']} + other {b['python_rest_ms']}; "
+              f"verify adds {b['verify_python_per_step_ms']} ms a step; {b['externals']} externals; per action "
+              f"{b['program']['atoms']} atoms (max {b['program']['atoms_max']}) / {b['program']['rules']} rules, {b['program']['programs']} programs")
         u = r["seeded_universe"]
         print(f"{'':28} universe seeded with the Mars vocabulary: first call {u['first_call_ms']} ms, then check {u['cold']['median_ms']} / "
-              f"{u['cold']['p95_ms']} ms with {u['groundings_after_the_first']} more groundings ({u['program']['atoms']} atoms)")
+              f"{u['cold']['p95_ms']} ms, {u['groundings']} groundings ({u['groundings_after_the_first']} again; {u['program']['atoms']} atoms)")
         print(f"{'':28} disagreements with scratch: {r['disagreements']['check']} checks, {r['disagreements']['verify']} plans")
 
 

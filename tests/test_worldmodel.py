@@ -145,16 +145,15 @@ def test_state_terms_are_canonicalised(model):
 
 def test_a_fluent_outside_the_universe_grounds_again(model):
     model.check(["has(wood,1)"], "place(table)")
-    grounded = model._grounded[1]
+    assert model.groundings == 1
     model.check(["has(wood,1)"], "place(table)")
-    assert model._grounded[1] is grounded
+    assert model.groundings == 1
     model.check(["near(furnace)"], "place(table)")
-    assert model._grounded[1] is not grounded
+    assert model.groundings == 2
 
 
 def test_a_new_count_of_a_known_item_reuses_the_grounding(model):
     model.check(["has(wood,1)"], "place(table)")
-    grounded = model._grounded[1]
     for n in range(2, 6):
         model.check([f"has(wood,{n})"], "place(table)")
-    assert model._grounded[1] is grounded
+    assert model.groundings == 1

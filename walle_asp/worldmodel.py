@@ -6,17 +6,20 @@
     model.predict(state, "collect(tree)")   # the next state, as facts
     model.verify(state, plan)               # PlanReport: first failing step (1-based), its rule, ...
 
-One grounded one-step program (``encodings/plan.lp`` with horizon 1, the rules and an explanation
-of each rule) is reused for every call: the state and the action are externals over a universe of
-fluents and actions, left free and fixed for each solve by assumptions (one array for the whole
-state), so a check is one solve, not a grounding, and a plan of n steps is n solves, each on the
-state the last predicted. A state or action
-outside the universe grows it, and the programs are grounded again.
+Each action has its own grounded one-step program (``encodings/plan.lp`` with horizon 1, the
+action as a fact, the rules that can fire on it and an explanation of each failure rule); the
+state is externals over a universe of fluents, left free and fixed for each solve by one array of
+assumptions. A check is one solve, not a grounding, and a plan of n steps is n solves, each on the
+state the last predicted. A state outside an action's universe grows the universe and grounds that
+action's program again; seeding the universe with an environment's whole vocabulary
+(``fluents=``, ``actions=``) grounds each action once. Step results are kept in a small LRU
+(the MPC loop checks a pair, then predicts it), dropped whenever the universe grows.
 """
 
 from __future__ import annotations
 
 import logging
+from collections import OrderedDict
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
@@ -24,9 +27,9 @@ import clingo
 import clingo.ast as A
 
 from .facts import asp_string
-from .records import RuleSet
+from .records import Rule, RuleSet
 from .resources import encoding
-from .rulefile import program_text, referenced_items
+from .rulefile import referenced_items
 from .solver import Session, Source, parse_ast
 from .terms import canonical_term
 
@@ -120,82 +123,147 @@ class PlanReport:
         }
 
 
-def _explanation_rules(rulesets: Sequence[RuleSet]) -> str:
-    """For each failure rule: why(R,T,X) for what made it fire, X one of ``holds(T,F)``,
-    ``count_cmp(I,N,Op,K)`` (a count and its comparison), ``missing(F)`` (a negated fluent)."""
+_WHY_SHOW = "#show why(R,T,X) : why(R,T,X), first_failure(T).\n"
+
+
+def _explanation(rule: Rule) -> str:
+    """For a failure rule: why(R,T,X) for what made it fire, X one of ``holds(T,F)``,
+    ``count_cmp(I,N,Op,K)`` (a count and its comparison), ``missing(F)`` (a negated fluent);
+    nothing for other rules."""
+    if rule.kind != "fail":
+        return ""
     out: list[str] = []
-    for rs in rulesets:
-        for rule in rs.rules:
-            if rule.kind != "fail":
+
+    def visit(stm: A.AST) -> None:
+        if stm.ast_type != A.ASTType.Rule:
+            return
+        t = str(stm.head.atom.symbol.arguments[1])
+        conditional = any(b.ast_type == A.ASTType.ConditionalLiteral for b in stm.body)
+        body = ("; " if conditional else ", ").join(str(b) for b in stm.body)
+        counts: dict[str, str] = {}
+        for lit in stm.body:
+            if lit.ast_type == A.ASTType.Literal and lit.atom.ast_type == A.ASTType.SymbolicAtom:
+                sym = lit.atom.symbol
+                if sym.ast_type == A.ASTType.Function and sym.name == "count" and len(sym.arguments) == 3 and lit.sign == A.Sign.NoSign:
+                    if sym.arguments[2].ast_type == A.ASTType.Variable:
+                        counts[sym.arguments[2].name] = str(sym.arguments[1])
+        conditions = 0
+        for lit in stm.body:
+            if lit.ast_type != A.ASTType.Literal:
                 continue
+            atom = lit.atom
+            if atom.ast_type == A.ASTType.Comparison and len(atom.guards) == 1:
+                left, op, right = atom.term, _OPS[atom.guards[0].comparison], atom.guards[0].term
+                if left.ast_type == A.ASTType.Variable and left.name in counts:
+                    out.append(f'why({rule.id},{t},count_cmp({counts[left.name]},{left},"{op}",{right})) :- {body}.')
+                    conditions += 1
+                elif right.ast_type == A.ASTType.Variable and right.name in counts:
+                    out.append(f'why({rule.id},{t},count_cmp({counts[right.name]},{right},"{_FLIP[op]}",{left})) :- {body}.')
+                    conditions += 1
+                continue
+            if atom.ast_type != A.ASTType.SymbolicAtom or atom.symbol.ast_type != A.ASTType.Function:
+                continue
+            sym = atom.symbol
+            if sym.name == "holds" and len(sym.arguments) == 2:
+                fluent = sym.arguments[1]
+                anonymous = any(n == "_" for n in str(fluent).replace("(", " ").replace(")", " ").replace(",", " ").split())
+                if lit.sign == A.Sign.NoSign:
+                    out.append(f"why({rule.id},{t},holds({fluent})) :- {body}.")
+                elif not anonymous:
+                    out.append(f"why({rule.id},{t},missing({fluent})) :- {body}.")
+                else:
+                    out.append(f"why({rule.id},{t},missing_text({asp_string(str(fluent))})) :- {body}.")
+                conditions += 1
+            elif sym.name == "count" and lit.sign == A.Sign.NoSign and sym.arguments[2].ast_type != A.ASTType.Variable:
+                out.append(f'why({rule.id},{t},count_cmp({sym.arguments[1]},{sym.arguments[2]},"=",{sym.arguments[2]})) :- {body}.')
+                conditions += 1
+        if conditions == 0:
+            out.append(f"why({rule.id},{t},always) :- {body}.")
 
-            def visit(stm: A.AST, rule=rule) -> None:
-                if stm.ast_type != A.ASTType.Rule:
-                    return
-                t = str(stm.head.atom.symbol.arguments[1])
-                conditional = any(b.ast_type == A.ASTType.ConditionalLiteral for b in stm.body)
-                body = ("; " if conditional else ", ").join(str(b) for b in stm.body)
-                counts: dict[str, str] = {}
-                for lit in stm.body:
-                    if lit.ast_type == A.ASTType.Literal and lit.atom.ast_type == A.ASTType.SymbolicAtom:
-                        sym = lit.atom.symbol
-                        if sym.ast_type == A.ASTType.Function and sym.name == "count" and len(sym.arguments) == 3 and lit.sign == A.Sign.NoSign:
-                            if sym.arguments[2].ast_type == A.ASTType.Variable:
-                                counts[sym.arguments[2].name] = str(sym.arguments[1])
-                conditions = 0
-                for lit in stm.body:
-                    if lit.ast_type != A.ASTType.Literal:
-                        continue
-                    atom = lit.atom
-                    if atom.ast_type == A.ASTType.Comparison and len(atom.guards) == 1:
-                        left, op, right = atom.term, _OPS[atom.guards[0].comparison], atom.guards[0].term
-                        if left.ast_type == A.ASTType.Variable and left.name in counts:
-                            out.append(f'why({rule.id},{t},count_cmp({counts[left.name]},{left},"{op}",{right})) :- {body}.')
-                            conditions += 1
-                        elif right.ast_type == A.ASTType.Variable and right.name in counts:
-                            out.append(f'why({rule.id},{t},count_cmp({counts[right.name]},{right},"{_FLIP[op]}",{left})) :- {body}.')
-                            conditions += 1
-                        continue
-                    if atom.ast_type != A.ASTType.SymbolicAtom or atom.symbol.ast_type != A.ASTType.Function:
-                        continue
-                    sym = atom.symbol
-                    if sym.name == "holds" and len(sym.arguments) == 2:
-                        fluent = sym.arguments[1]
-                        anonymous = any(n == "_" for n in str(fluent).replace("(", " ").replace(")", " ").replace(",", " ").split())
-                        if lit.sign == A.Sign.NoSign:
-                            out.append(f"why({rule.id},{t},holds({fluent})) :- {body}.")
-                        elif not anonymous:
-                            out.append(f"why({rule.id},{t},missing({fluent})) :- {body}.")
-                        else:
-                            out.append(f"why({rule.id},{t},missing_text({asp_string(str(fluent))})) :- {body}.")
-                        conditions += 1
-                    elif sym.name == "count" and lit.sign == A.Sign.NoSign and sym.arguments[2].ast_type != A.ASTType.Variable:
-                        out.append(f'why({rule.id},{t},count_cmp({sym.arguments[1]},{sym.arguments[2]},"=",{sym.arguments[2]})) :- {body}.')
-                        conditions += 1
-                if conditions == 0:
-                    out.append(f"why({rule.id},{t},always) :- {body}.")
-
-            parse_ast(Source(rule.id, rule.clause), visit)
-    out.append("#show why(R,T,X) : why(R,T,X), first_failure(T).")
-    return "\n".join(out) + "\n"
+    parse_ast(Source(rule.id, rule.clause), visit)
+    return "".join(line + "\n" for line in out)
 
 
-def _requirements(rule: str, reasons: Iterable[clingo.Symbol]) -> list[Requirement]:
-    out = []
-    for x in reasons:
-        if x.name == "count_cmp":
-            item, have, op, k = str(x.arguments[0]), x.arguments[1].number, x.arguments[2].string, x.arguments[3].number
-            need = {"<": ("count", k), "<=": ("count", k + 1), ">=": ("at_most", k - 1), ">": ("at_most", k), "=": ("count", k + 1), "!=": ("count", k)}[op]
-            out.append(Requirement(need[0], item, need[1], have, rule))
-        elif x.name == "holds":
-            out.append(Requirement("avoid", str(x.arguments[0]), rule=rule))
-        elif x.name == "missing":
-            out.append(Requirement("need", str(x.arguments[0]), rule=rule))
-        elif x.name == "missing_text":
-            out.append(Requirement("need", x.arguments[0].string, rule=rule))
-        elif x.name == "always":
-            out.append(Requirement("impossible", rule=rule))
-    return sorted(set(out), key=lambda r: (r.kind, r.subject, r.amount or 0))
+_ANY = ("any",)
+
+
+def _pattern(term: A.AST) -> tuple:
+    """An action term of a rule body as plain data: ("sym", symbol), ("fun", name, args) or _ANY
+    (a variable, arithmetic, a pool: anything may match it)."""
+    if term.ast_type == A.ASTType.SymbolicTerm:
+        return ("sym", term.symbol)
+    if term.ast_type == A.ASTType.Function and not term.external:
+        return ("fun", term.name, tuple(_pattern(t) for t in term.arguments))
+    return _ANY
+
+
+def _may_match(pattern: tuple, action: clingo.Symbol) -> bool:
+    """False only when ``pattern`` cannot unify with the ground ``action``."""
+    if pattern[0] == "sym":
+        return pattern[1] == action
+    if pattern[0] == "fun":
+        _, name, args = pattern
+        if action.type != clingo.SymbolType.Function or action.name != name or len(action.arguments) != len(args):
+            return False
+        return all(_may_match(p, a) for p, a in zip(args, action.arguments))
+    return True
+
+
+def _action_patterns(clause: str) -> tuple[tuple[tuple, ...], ...]:
+    """Per statement of ``clause``: the action terms of its positive ``occurs/2`` body literals."""
+    out: list[tuple[tuple, ...]] = []
+
+    def visit(stm: A.AST) -> None:
+        if stm.ast_type != A.ASTType.Rule:
+            return
+        patterns = []
+        for lit in stm.body:
+            if lit.ast_type == A.ASTType.Literal and lit.sign == A.Sign.NoSign and lit.atom.ast_type == A.ASTType.SymbolicAtom:
+                sym = lit.atom.symbol
+                if sym.ast_type == A.ASTType.Function and sym.name == "occurs" and len(sym.arguments) == 2:
+                    patterns.append(_pattern(sym.arguments[1]))
+        out.append(tuple(patterns))
+
+    parse_ast(Source("<rule>", clause), visit)
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class _RuleText:
+    """A rule's clauses and explanation, and whether an action's program needs them: a statement
+    whose positive ``occurs`` literals cannot match the action never fires in its program."""
+
+    clause: str
+    why: str
+    patterns: tuple[tuple[tuple, ...], ...]
+
+    @classmethod
+    def of(cls, rule: Rule) -> "_RuleText":
+        return cls(rule.clause, _explanation(rule), _action_patterns(rule.clause))
+
+    def applies_to(self, action: clingo.Symbol) -> bool:
+        return not self.patterns or any(all(_may_match(p, action) for p in stm) for stm in self.patterns)
+
+
+def _requirement(rule: str, x: clingo.Symbol) -> Requirement | None:
+    """The condition a ``why`` reason of ``rule`` says is unmet."""
+    if x.name == "count_cmp":
+        item, have, op, k = str(x.arguments[0]), x.arguments[1].number, x.arguments[2].string, x.arguments[3].number
+        need = {"<": ("count", k), "<=": ("count", k + 1), ">=": ("at_most", k - 1), ">": ("at_most", k), "=": ("count", k + 1), "!=": ("count", k)}[op]
+        return Requirement(need[0], item, need[1], have, rule)
+    if x.name == "holds":
+        return Requirement("avoid", str(x.arguments[0]), rule=rule)
+    if x.name == "missing":
+        return Requirement("need", str(x.arguments[0]), rule=rule)
+    if x.name == "missing_text":
+        return Requirement("need", x.arguments[0].string, rule=rule)
+    if x.name == "always":
+        return Requirement("impossible", rule=rule)
+    return None
+
+
+def _sorted_requirements(found: Iterable[Requirement]) -> list[Requirement]:
+    return sorted(set(found), key=lambda r: (r.kind, r.subject, r.amount or 0))
 
 
 def _effect_items(rulesets: Sequence[RuleSet]) -> set[str]:
@@ -239,18 +307,63 @@ def _effect_fluents(rulesets: Sequence[RuleSet]) -> set[str]:
     return out
 
 
+_SHOWS = "#show next(F) : state(F,2).\n#show effect_at(R,E) : effect(R,1,E).\n#show chance_at(R,E) : may(R,1,E).\n"
+
+
+@dataclass(frozen=True)
+class _Step:
+    """What one solve says about one action in one state."""
+
+    ok: bool
+    next: tuple[str, ...]
+    rules: tuple[str, ...]
+    missing: tuple[Requirement, ...]
+    effects: tuple[tuple[str, str, str], ...]
+
+
+def _parse_shown(sym: clingo.Symbol) -> tuple:
+    """A shown symbol of the step program as (tag, payload)."""
+    name = sym.name
+    if name == "next":
+        return ("next", str(sym.arguments[0]))
+    if name == "fail_at":
+        return ("fail", str(sym.arguments[0]))
+    if name == "why":
+        rule = str(sym.arguments[0])
+        return ("why", (rule, _requirement(rule, sym.arguments[2])))
+    if name in ("effect_at", "chance_at"):
+        return ("effect", (str(sym.arguments[0]), "effect" if name == "effect_at" else "may", str(sym.arguments[1])))
+    return ("other", None)
+
+
 @dataclass
-class _Grounded:
+class _Program:
+    """One action's grounded step: the state as externals, all assumed false but the true ones."""
+
     session: Session
-    init: dict[str, int]
-    plan: dict[tuple[str, int], int]
-    horizon: int
-    externals: list[int] = field(default_factory=list)
+    fluents: frozenset[str]
+    items_version: int
+    position: dict[str, int]
+    all_false: list[int]
+    shown: dict[clingo.Symbol, tuple] = field(default_factory=dict)
+
+    def assumptions(self, state: Iterable[str]) -> list[int]:
+        out = self.all_false.copy()
+        for f in state:
+            i = self.position.get(f)
+            if i is not None:
+                out[i] = -out[i]
+        return out
 
 
 @dataclass
 class WorldModel:
-    """Rules (plus an optional knowledge graph for hints) as a judge of actions and plans."""
+    """Rules (plus an optional knowledge graph for hints) as a judge of actions and plans.
+
+    ``fluents`` and ``actions`` seed the universe (an environment's whole vocabulary, e.g.
+    :func:`walle_asp.envs.mars.vocabulary.mars_vocabulary`), so that no state grows it and each
+    action's program is grounded once. At most ``max_programs`` grounded programs are kept (the
+    least recently used goes first) and ``cache_size`` step results (0: none)."""
 
     rulesets: Sequence[RuleSet]
     kg: object | None = None
@@ -258,123 +371,157 @@ class WorldModel:
     max_count: int = 9
     fluents: set[str] = field(default_factory=set)
     actions: set[str] = field(default_factory=set)
-    _grounded: dict[int, _Grounded] = field(default_factory=dict, repr=False)
+    max_programs: int = 128
+    cache_size: int = 512
 
     def __post_init__(self) -> None:
-        self._last_effects: list[tuple[str, str, str]] = []
         self.rulesets = list(self.rulesets)
-        self._rules_text = program_text(self.rulesets)
-        self._why_text = _explanation_rules(self.rulesets)
+        self._rule_texts = [_RuleText.of(rule) for rs in self.rulesets for rule in rs.rules]
+        self._encodings = [Source.from_file(encoding("base.lp")), Source.from_file(encoding("plan.lp"))]
         named, _ = referenced_items(self.rulesets)
-        self._rule_items = named | _effect_items(self.rulesets)
-        self.fluents |= _effect_fluents(self.rulesets)
+        seed, self.fluents = set(self.fluents), set()
+        self._items: set[str] = set()
+        self._items_version = 0
+        self._universe_text: str | None = None
+        self._programs: OrderedDict[str, _Program] = OrderedDict()
+        self._cache: OrderedDict[tuple[str, tuple[str, ...]], _Step] = OrderedDict()
+        self._init_fluent: dict[clingo.Symbol, str] = {}
+        self.groundings = 0
+        self.cache_hits = 0
+        self._add_fluents(seed | _effect_fluents(self.rulesets) | {f"has({i},1)" for i in named | _effect_items(self.rulesets)})
+        self.actions = {canonical_term(a) for a in self.actions}
 
     # ------------------------------------------------------------- universe and grounding
 
+    def _add_fluents(self, new: Iterable[str]) -> None:
+        """Add fluents to the universe; a count of an item brings every count up to ``max_count``."""
+        for f in new:
+            f = canonical_term(f)
+            self.fluents.add(f)
+            if f.startswith("has(") and "," in f:
+                item = f[4:].split(",", 1)[0]
+                self.fluents.update(f"has({item},{n})" for n in range(1, self.max_count + 1))
+                if item not in self._items:
+                    self._items.add(item)
+                    self._items_version += 1
+        self._universe_text = None
+
     def _grow(self, state: Iterable[str], actions: Iterable[str]) -> None:
-        """Add unseen fluents and actions to the universe (and ground again). A count of an item is
-        added with every count up to ``max_count``, so later counts of it need no new grounding."""
+        """Add unseen fluents and actions to the universe. Cached steps are dropped when fluents
+        are added; an action's program is grounded again when a state it is asked about lies
+        outside its universe or the items (counted as 0 when absent) changed."""
         new_f = set(state) - self.fluents
+        if new_f:
+            self._add_fluents(new_f)
+            self._cache.clear()
         new_a = set(actions) - self.actions
-        if new_f or new_a:
-            for f in new_f:
-                f = canonical_term(f)
-                self.fluents.add(f)
-                if f.startswith("has(") and "," in f:
-                    item = f[4:].split(",", 1)[0]
-                    self.fluents.update(f"has({item},{n})" for n in range(1, self.max_count + 1))
+        if new_a:
             self.actions |= {canonical_term(a) for a in new_a}
-            self._grounded.clear()
 
     def _universe(self) -> str:
-        items = {f[4:].split(",", 1)[0] for f in self.fluents if f.startswith("has(")} | self._rule_items
-        lines = [f"item({i})." for i in sorted(items)]
-        lines += [f"kind({name}(X),{name}) :- state({name}(X),_)." for name in self.functional]
-        for f in sorted(self.fluents):
-            lines.append(f"fluent({f}).")
-        for i in sorted(items):
-            lines.extend(f"fluent(has({i},{n}))." for n in range(1, self.max_count + 1) if f"has({i},{n})" not in self.fluents)
-        lines += [f"action({a})." for a in sorted(self.actions)]
-        lines.append("#external init(F) : fluent(F).")
-        lines.append("#external plan(A,T) : action(A), time(T).")
-        return "\n".join(lines) + "\n"
+        if self._universe_text is None:
+            lines = [f"item({i})." for i in sorted(self._items)]
+            lines += [f"kind({name}(X),{name}) :- state({name}(X),_)." for name in self.functional]
+            lines += [f"fluent({f})." for f in sorted(self.fluents)]
+            lines.append("#external init(F) : fluent(F). [free]")
+            self._universe_text = "\n".join(lines) + "\n"
+        return self._universe_text
 
-    def _program(self, horizon: int) -> _Grounded:
-        g = self._grounded.get(horizon)
-        if g is not None:
+    def _program(self, action: str, state: tuple[str, ...]) -> _Program:
+        g = self._programs.get(action)
+        if g is not None and g.items_version == self._items_version and g.fluents.issuperset(state):
+            self._programs.move_to_end(action)
             return g
-        session = Session(["-c", f"horizon={horizon}", "-c", f"max_count={self.max_count}", "-c", "show_states=0"])
-        session.add(Source.from_file(encoding("base.lp")))
-        session.add(Source.from_file(encoding("plan.lp")))
-        session.add(Source("<rules>", self._rules_text))
-        session.add(Source("<explanations>", self._why_text))
-        shows = "#show next(F) : state(F,2).\n#show effect_at(R,E) : effect(R,1,E).\n#show chance_at(R,E) : may(R,1,E).\n"
-        session.add(Source("<universe>", self._universe() + shows))
+        session = Session(["-c", "horizon=1", "-c", f"max_count={self.max_count}", "-c", "show_states=0"])
+        for source in self._encodings:
+            session.add(source)
+        term = clingo.parse_term(action)
+        rules = [r for r in self._rule_texts if r.applies_to(term)]
+        session.add(Source("<rules>", "".join(r.clause + "\n" for r in rules)))
+        session.add(Source("<explanations>", "".join(r.why for r in rules) + _WHY_SHOW))
+        session.add(Source("<universe>", self._universe() + f"plan({action},1).\n" + _SHOWS))
         session.ground()
-        atoms = session.control.symbolic_atoms
-        init = {}
-        plan = {}
-        for sa in atoms.by_signature("init", 1):
-            init[str(sa.symbol.arguments[0])] = sa.literal
-        for sa in atoms.by_signature("plan", 2):
-            plan[(str(sa.symbol.arguments[0]), sa.symbol.arguments[1].number)] = sa.literal
-        externals = sorted(set(init.values()) | set(plan.values()))
-        for lit in externals:
-            session.control.assign_external(lit, None)
-        g = self._grounded[horizon] = _Grounded(session, init, plan, horizon, externals)
-        log.debug("world model grounded for horizon %d: %d fluents, %d actions", horizon, len(init), len(self.actions))
+        position: dict[str, int] = {}
+        all_false: list[int] = []
+        for sa in session.control.symbolic_atoms.by_signature("init", 1):
+            sym = sa.symbol
+            fluent = self._init_fluent.get(sym)
+            if fluent is None:
+                fluent = self._init_fluent[sym] = str(sym.arguments[0])
+            position[fluent] = len(all_false)
+            all_false.append(-sa.literal)
+        g = _Program(session, frozenset(self.fluents), self._items_version, position, all_false)
+        self._programs[action] = g
+        self._programs.move_to_end(action)
+        while len(self._programs) > max(1, self.max_programs):
+            self._programs.popitem(last=False)
+        self.groundings += 1
+        log.debug("world model grounded for %s: %d fluents", action, len(position))
         return g
 
     # ------------------------------------------------------------- the judge
 
-    def _step(self, state: Iterable[str], action: str) -> tuple[bool, list[str], list[str], dict[str, list[clingo.Symbol]]]:
-        """One step: (ok, next state, failing rules, reasons per rule). ``state`` is canonical."""
-        g = self._program(1)
-        true = {g.init[f] for f in state if f in g.init}
-        true.add(g.plan[(action, 1)])
+    def _step(self, state: tuple[str, ...], action: str) -> _Step:
+        """One step of ``action`` in ``state`` (canonical, sorted, inside the universe)."""
+        key = (action, state)
+        hit = self._cache.get(key)
+        if hit is not None:
+            self._cache.move_to_end(key)
+            self.cache_hits += 1
+            return hit
+        g = self._program(action, state)
         nxt: list[str] = []
         rules: list[str] = []
-        reasons: dict[str, list[clingo.Symbol]] = {}
-        self._last_effects = []
-        for sym in g.session.solve(assumptions=[lit if lit in true else -lit for lit in g.externals]).model:
-            text = str(sym)
-            if text.startswith("next("):
-                nxt.append(text[5:-1])
-            elif text.startswith("fail_at("):
-                rules.append(text[8:].rsplit(",", 1)[0])
-            elif text.startswith("why("):
-                reasons.setdefault(sym.arguments[0].name, []).append(sym.arguments[2])
-            elif text.startswith(("effect_at(", "chance_at(")):
-                self._last_effects.append((sym.arguments[0].name, "effect" if text[0] == "e" else "may", str(sym.arguments[1])))
-        return not rules, sorted(nxt), sorted(rules), reasons
+        missing: list[Requirement] = []
+        effects: list[tuple[str, str, str]] = []
+        shown = g.shown
+        for sym in g.session.solve(assumptions=g.assumptions(state)).model:
+            parsed = shown.get(sym)
+            if parsed is None:
+                parsed = shown[sym] = _parse_shown(sym)
+            tag, value = parsed
+            if tag == "next":
+                nxt.append(value)
+            elif tag == "fail":
+                rules.append(value)
+            elif tag == "why":
+                if value[1] is not None:
+                    missing.append(value[1])
+            elif tag == "effect":
+                effects.append(value)
+        rules.sort()
+        by_rule = [req for rule in rules for req in _sorted_requirements(r for r in missing if r.rule == rule)]
+        step = _Step(not rules, tuple(sorted(nxt)), tuple(rules), tuple(by_rule), tuple(sorted(effects)))
+        if self.cache_size > 0:
+            self._cache[key] = step
+            if len(self._cache) > self.cache_size:
+                self._cache.popitem(last=False)
+        return step
 
     def effects(self, state: Sequence[str], action: str) -> list[tuple[str, str, str]]:
         """(rule id, ``effect`` or ``may``, effect term) predicted for ``action`` in ``state``."""
-        current = sorted({canonical_term(f) for f in state})
+        current = tuple(sorted({canonical_term(f) for f in state}))
         action = canonical_term(action)
         self._grow(current, [action])
-        self._last_effects = []
-        self._step(current, action)
-        return sorted(self._last_effects)
+        return list(self._step(current, action).effects)
 
     def verify(self, state: Sequence[str], plan: Sequence[str]) -> PlanReport:
         """Check each step in the state the earlier ones are predicted to leave.
 
-        Each step is one solve of the grounded one-step program, the predicted state carried to
-        the next.
+        Each step is one solve of the action's grounded one-step program, the predicted state
+        carried to the next.
         """
-        current = sorted({canonical_term(f) for f in state})
+        current = tuple(sorted({canonical_term(f) for f in state}))
         plan = [canonical_term(a) for a in plan]
         self._grow(current, plan)
-        states = [tuple(current)]
+        states = [current]
         for t, action in enumerate(plan, start=1):
-            ok, nxt, rules, reasons = self._step(current, action)
-            if not ok:
-                missing = [req for rule in rules for req in _requirements(rule, reasons.get(rule, ()))]
-                return PlanReport(False, t, rules[0] if rules else None, tuple(rules), tuple(missing), tuple(states), tuple(self.hints(missing)))
-            current = nxt
+            step = self._step(current, action)
+            if not step.ok:
+                return PlanReport(False, t, step.rules[0], step.rules, step.missing, tuple(states), tuple(self.hints(step.missing)))
+            current = step.next
             self._grow(current, ())
-            states.append(tuple(current))
+            states.append(current)
         return PlanReport(True, None, None, (), (), tuple(states))
 
     def check(self, state: Sequence[str], action: str) -> Judgement:
