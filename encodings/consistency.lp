@@ -8,8 +8,9 @@
 %          transition); contradicts(R,T) (it fires on a successful one); for effect rules
 %          effect_support(R,T,E) (the effect was observed: gained/lost as counted, becomes(F)
 %          when F holds after the action, stops(F) when it does not) and effect_contradicts(R,T,E)
-%          (T succeeded without it); a chance rule (may/3) is contradicted when its effect shows
-%          in none of at least N successes it fires on (evidence(R,N), default may_evidence = 5).
+%          (T succeeded without it); a chance rule (may/3) contradicts no single transition, but is
+%          refuted(R) when its effect shows in none of at least N successes it fires on
+%          (evidence(R,N), default may_evidence = 5).
 % Shows:   stat(R,Fires,Support,Contradicts) per rule, fires(R,T), example(R,T) (a situation R
 %          contradicts); on plain transitions also confusion(TP,FP,TN,FN) (failure is the positive
 %          class) and mispredicted(T). With classes, the caller unions the members of the classes
@@ -61,7 +62,7 @@ stat(R, F, S, C) :- effect_rule(R),
     F = #sum { W, T, E : effect(R, T, E), judged(R, T), weight(T, ok, W) },
     S = #sum { W, T, E : effect_support(R, T, E), weight(T, ok, W) },
     C = #sum { W, T, E : effect_contradicts(R, T, E), weight(T, ok, W) }.
-% A chance rule is contradicted when its effect never shows in at least N successes it fires on:
+% A chance rule is refuted when its effect never shows in at least N successes it fires on:
 % evidence(R,N) when the caller states N (from the rule's probability: (1-p)^N < 1%), else
 % may_evidence.
 may_stat(R, F, S) :- may_rule(R),
@@ -71,8 +72,8 @@ stat(R, F, S, 0) :- may_stat(R, F, S), S > 0.
 needed(R, N) :- evidence(R, N).
 needed(R, may_evidence) :- may_rule(R), not stated(R).
 stated(R) :- evidence(R, _).
-stat(R, F, 0, 0) :- may_stat(R, F, 0), needed(R, N), F < N.
-stat(R, F, 0, F) :- may_stat(R, F, 0), needed(R, N), F >= N.
+stat(R, F, 0, 0) :- may_stat(R, F, 0).
+refuted(R) :- may_stat(R, F, 0), needed(R, N), F >= N.
 observed_effect(T, becomes(F)) :- may(_, T, becomes(F)), after(T, F).
 observed_effect(T, stops(F)) :- may(_, T, stops(F)), observed(T), not after(T, F).
 
@@ -91,3 +92,4 @@ example(R, T) :- effect_rule(R), effect_contradicts(R, _, _), T = #min { U : eff
 #show confusion/4.
 #show mispredicted/1.
 #show example/2.
+#show refuted/1.

@@ -125,3 +125,18 @@ def test_classes_agree_with_plain_checking(rules, seed):
     ]
     report = check([ruleset], transitions, explain=False)
     assert {r.id: (r.fires, r.support, r.contradicts) for r in report.rules} == plain_stats(ruleset, transitions)
+
+
+def test_a_chance_rule_is_refuted_by_enough_successes_without_its_effect_and_contradicts_none():
+    rules = gate_text("""
+% r_sapling: grass sometimes gives a sapling (p 0.5)
+may(r_sapling, T, gained(sapling, 1)) :- occurs(T, collect(grass)), not failed(T).
+""")
+    few = [T(i, [], "collect(grass)", True, []) for i in range(6)]
+    [stat] = check([rules], few).rules
+    assert (stat.fires, stat.support, stat.contradicts, stat.refuted) == (6, 0, 0, False)
+    many = [T(i, [], "collect(grass)", True, []) for i in range(7)]
+    [stat] = check([rules], many).rules
+    assert stat.refuted and stat.contradicts == 0
+    once = many + [T(99, [], "collect(grass)", True, ["has(sapling,1)"])]
+    assert not check([rules], once).rules[0].refuted

@@ -96,7 +96,7 @@ def cover_rate(prior_report: CheckReport, model_report: CheckReport, transitions
 
 
 def _surviving(prior: RuleSet, report: CheckReport) -> list[Rule]:
-    bad = {r.id for r in report.rules if r.contradicts}
+    bad = {r.id for r in report.rules if r.contradicts or r.refuted}
     return [r for r in prior.rules if r.id not in bad]
 
 
@@ -203,14 +203,14 @@ class Aligner:
             fresh = [p.rule for p in _gate([Proposal(r, 0, 0) for r in fresh])]
             if fresh:
                 report = check([self._ruleset(survivors + selected_rules), RuleSet(rules=tuple(fresh))], buffer, explain=False)
-                bad = {r.id for r in report.rules if r.contradicts}
+                bad = {r.id for r in report.rules if r.contradicts or r.refuted}
                 effect_rules = [r for r in fresh if r.id not in bad]
 
         # 7. the new model. An effect rule of the prior guarded by "not failed(T)" may only now fire
         # (a failure rule that hid it was refuted): effect rules are judged again in the new model.
         rules = survivors + selected_rules + effect_rules
         final_report = check([self._ruleset(rules)], buffer, explain=False)
-        wrong = {r.id for r in final_report.rules if r.contradicts and r.kind in ("effect", "may")}
+        wrong = {r.id for r in final_report.rules if (r.contradicts or r.refuted) and r.kind in ("effect", "may")}
         if wrong:
             rules = [r for r in rules if r.id not in wrong]
             survivors = [r for r in survivors if r.id not in wrong]

@@ -105,9 +105,12 @@ def check(rulesets: Sequence[RuleSet], transitions: Sequence[Transition], *, tim
     model = session.solve(timeout=timeout).model
     stats: dict[str, tuple[int, int, int]] = {}
     examples: dict[str, str] = {}
+    refuted: set[str] = set()
     for sym in model:
         if sym.name == "stat":
             stats[sym.arguments[0].name] = tuple(a.number for a in sym.arguments[1:])
+        elif sym.name == "refuted":
+            refuted.add(sym.arguments[0].name)
         elif sym.name == "example":
             examples[sym.arguments[0].name] = min(situations.classes[sym.arguments[1].number].members_ok)
     fail_ids = {r.id for rs in rulesets for r in rs.rules if r.kind == "fail"}
@@ -132,7 +135,7 @@ def check(rulesets: Sequence[RuleSet], transitions: Sequence[Transition], *, tim
             if r.kind == "aux":
                 continue
             f, s, c = stats.get(r.id, (0, 0, 0))
-            rule_stats.append(RuleStats(id=r.id, kind=r.kind, fires=f, support=s, contradicts=c, path=rs.path))
+            rule_stats.append(RuleStats(id=r.id, kind=r.kind, fires=f, support=s, contradicts=c, refuted=r.id in refuted, path=rs.path))
     mispredicted.sort()
     wrong = set(mispredicted)
     deterministic = [t for t in transitions if not t.stochastic]

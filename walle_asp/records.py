@@ -160,6 +160,7 @@ class RuleStats(Record):
     fires: int
     support: int
     contradicts: int
+    refuted: bool = False
     kind: RULE_KIND = "fail"
     path: str | None = None
 

@@ -36,7 +36,7 @@ def _print_text(report, rulesets, verbose: bool = False) -> None:
         if r.fires == 0 and not verbose:
             silent += 1
             continue
-        print(f"{r.id:{width}}  {r.kind:6} {r.fires:6} {r.support:8} {r.contradicts:12}")
+        print(f"{r.id:{width}}  {r.kind:6} {r.fires:6} {r.support:8} {r.contradicts:12}" + ("  refuted (its effect never showed)" if r.refuted else ""))
     if silent:
         print(f"({silent} rule(s) fire on no transition; --all lists them)")
     print(f"transitions: {report.transitions} ({report.deterministic} deterministic)")
