@@ -213,13 +213,16 @@ def _breakdown(model: WorldModel, plans) -> dict:
 
     ``assumptions``: the assumption array for the state; ``solve``: clingo's solve, the shown
     symbols fetched; ``parse``: reading the shown symbols through the program's cache; the rest
-    is the Python around them (canonical state, universe check, the report)."""
+    is the Python around them (the cache key, the program's universe check, the step record).
+    Whole steps and their parts are timed in separate passes over the same steps, so that each
+    solve finds the processor's caches as a verification leaves them."""
     steps = _verify_steps(model, plans)
     step, build, solve, parse = [], [], [], []
     for state, action in steps:
         start = time.perf_counter()
         model._step(state, action)
         step.append(time.perf_counter() - start)
+    for state, action in steps:
         g = model._program(action, state)
         start = time.perf_counter()
         assumptions = g.assumptions(state)
@@ -230,7 +233,6 @@ def _breakdown(model: WorldModel, plans) -> dict:
         start = time.perf_counter()
         [g.shown[s] for s in symbols]
         parse.append(time.perf_counter() - start)
-    verify, _ = time_calls(lambda s, p: model.verify(s, p), plans)
     med = lambda v: round(1000 * statistics.median(v), 4)  # noqa: E731
     return {
         "step_ms": med(step),
@@ -238,7 +240,7 @@ def _breakdown(model: WorldModel, plans) -> dict:
         "solve_ms": med(solve),
         "parse_ms": med(parse),
         "python_rest_ms": round(med(step) - med(build) - med(solve) - med(parse), 4),
-        "verify_python_per_step_ms": round(1000 * (sum(verify) - sum(step)) / max(1, len(steps)), 4),
+        "steps": len(steps),
         "externals": len(next(iter(model._programs.values())).position),
         "program": _program_size(model),
     }
@@ -349,7 +351,7 @@ def print_table(results: list[dict], work: Workload, horizon: int) -> None:
         print(f"{'':28} mpc: check {mpc['check']['median_ms']} ms, then predict of the same pair {mpc['predict_after_check']['median_ms']} ms (cached)")
         print(f"{'':28} verify: {v['steps_checked_mean']} steps a plan on average, {v['full_plans']} plans run through, {v['per_solved_step_ms']} ms a solved step")
         print(f"{'':28} a warm step: {b['step_ms']} ms = assumptions {b['assumptions_ms']} + solve {b['solve_ms']} + parse {b['parse_ms']} + other {b['python_rest_ms']}; "
-              f"verify adds {b['verify_python_per_step_ms']} ms a step; {b['externals']} externals; per action "
+              f"{b['externals']} externals; per action "
               f"{b['program']['atoms']} atoms (max {b['program']['atoms_max']}) / {b['program']['rules']} rules, {b['program']['programs']} programs")
         u = r["seeded_universe"]
         print(f"{'':28} universe seeded with the Mars vocabulary: first call {u['first_call_ms']} ms, then check {u['cold']['median_ms']} / "
