@@ -51,6 +51,8 @@ from .world import MATERIALS, MAKEABLE, PLACEABLE
 log = logging.getLogger(__name__)
 
 MAX_HITS = 12
+UNDER_ATTACK = 2
+"""Health lost on the way that makes navigation stop, so that whoever drives it can fight back."""
 NOOK_RADIUS = 12
 MORNING_WAIT = 60
 MAX_WAITS = 3
@@ -424,7 +426,10 @@ class Skills:
             return _Nav(False, reason, False)
         limit = min(self._left() - keep, 3 * len(plan.moves) + 20)
         used = waits = 0
+        health = self.env.player.health
         while True:
+            if self.env.player.health <= health - UNDER_ATTACK:
+                return _Nav(False, f"under attack after {used} moves", True)
             if state_facts.facing_of(self.env) == target:
                 return _Nav(True, f"reached in {used} moves", False)
             if self.env.done:
