@@ -19,6 +19,7 @@ action's program again; seeding the universe with an environment's whole vocabul
 from __future__ import annotations
 
 import logging
+import re
 from collections import OrderedDict
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
@@ -185,6 +186,7 @@ def _explanation(rule: Rule) -> str:
 
 
 _ANY = ("any",)
+_CONSTANT = re.compile(r"[a-z_][A-Za-z0-9_']*")
 
 
 def _pattern(term: A.AST) -> tuple:
@@ -388,7 +390,8 @@ class WorldModel:
         self._init_fluent: dict[clingo.Symbol, str] = {}
         self.groundings = 0
         self.cache_hits = 0
-        self._add_fluents(seed | _effect_fluents(self.rulesets) | {f"has({i},1)" for i in named | _effect_items(self.rulesets)})
+        counted = {i for i in named | _effect_items(self.rulesets) if _CONSTANT.fullmatch(i)}
+        self._add_fluents(seed | _effect_fluents(self.rulesets) | {f"has({i},1)" for i in counted})
         self.actions = {canonical_term(a) for a in self.actions}
 
     # ------------------------------------------------------------- universe and grounding
