@@ -78,7 +78,10 @@ class _Nav:
 class Skills:
     """Runs high-level actions on ``env`` with map memory ``scene`` and records transitions."""
 
-    def __init__(self, env, scene: Scene | None = None, *, run_seed: int = 0):
+    def __init__(self, env, scene: Scene | None = None, *, run_seed: int = 0, stop_when_hurt: bool = False):
+        """``stop_when_hurt``: navigation gives up when the player loses ``UNDER_ATTACK`` health on
+        the way, so that an agent can fight back (a stochastic go_to failure)."""
+        self.stop_when_hurt = stop_when_hurt
         self.env = env
         self.scene = scene or Scene(env.engine.area)
         self.run_seed = run_seed
@@ -270,7 +273,8 @@ class Skills:
     # ------------------------------------------------------------------ the night
 
     def _do_shelter(self, _):
-        """Wait out the night in a nook: walk to the known cell with the fewest open sides, wall up
+        """Wait out the night in a nook (or where the player stands when none can be reached): walk
+        to the known cell with the fewest open sides, wall up
         what stones and the trick of stepping out and back allow (a move turns the player), fight
         what comes through the last opening, and wall that too once its attacker is dead. Sleep
         only when walled in on all four sides. Success: alive when the night is over."""
@@ -278,14 +282,10 @@ class Skills:
         if not self._is_night():
             return before, observation, "shelter", False, "shelter: it is not night", False
         cell = self._nook()
-        if cell is None:
-            return before, observation, "shelter", False, "shelter: no nook known", True
-        for move in self.scene.path_to(cell) or ():
+        for move in (self.scene.path_to(cell) or ()) if cell is not None else ():
             if self.env.done or self._left() <= 1:
                 break
             self.primitive(f"move_{move}")
-        if self.scene.pos != cell:
-            return before, observation, "shelter", False, "shelter: could not reach the nook", True
         self._wall_up()
         slept = False
         waited = 0
@@ -428,7 +428,7 @@ class Skills:
         used = waits = 0
         health = self.env.player.health
         while True:
-            if self.env.player.health <= health - UNDER_ATTACK:
+            if self.stop_when_hurt and self.env.player.health <= health - UNDER_ATTACK:
                 return _Nav(False, f"under attack after {used} moves", True)
             if state_facts.facing_of(self.env) == target:
                 return _Nav(True, f"reached in {used} moves", False)

@@ -24,6 +24,7 @@ class Decision:
     rounds: int
     feedback: list[str] = field(default_factory=list)
     predicted_ok: bool | None = None
+    seek: str | None = None
 
 
 @dataclass
@@ -42,7 +43,7 @@ class MPC:
             if step is None:
                 return Decision(EXPLORE, "nothing in reach", round_, feedback)
             if step.action == EXPLORE or self.model is None:
-                return Decision(step.action, step.goal, round_, feedback)
+                return Decision(step.action, step.goal, round_, feedback, seek=step.seek)
             failing = self._first_failure(facts, step, unlocked, blocked | rejected)
             if failing is None:
                 return Decision(step.action, step.goal, round_, feedback, predicted_ok=True)

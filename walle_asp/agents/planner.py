@@ -66,6 +66,8 @@ class Step:
     action: str
     cost: float
     goal: str
+    seek: str | None = None
+    """With ``explore``: the material or creature the plan needs and no known one is in reach."""
 
 
 @dataclass
@@ -107,7 +109,7 @@ class Planner:
         for goal in self.goals(view, set(unlocked)):
             step = self._solve(view, goal, frozenset(), 0)
             if step is not None and step.action != "" and (best is None or step.cost < best.cost):
-                best = Step(step.action, step.cost, goal)
+                best = Step(step.action, step.cost, goal, step.seek)
         return best
 
     def goals(self, view: View, unlocked: set[str]) -> list[str]:
@@ -177,7 +179,7 @@ class Planner:
             repeats = max(1, -(-(n - view.count(item)) // max(1, amount)))
             cost = step.cost + (repeats - 1) * 2 + (1 / max(p, 0.05) - 1) * 4
             if best is None or cost < best.cost:
-                best = Step(step.action, cost, "")
+                best = Step(step.action, cost, "", step.seek)
         return best
 
     def _near(self, view: View, station: str, chain, depth) -> Step | None:
@@ -203,21 +205,21 @@ class Planner:
     def _requirements(self, view: View, action: str, chain, depth) -> Step | None:
         """The first unmet requirement's step, Step('', 0) when all are met, None when one cannot be."""
         total = 0.0
-        first = None
+        first: Step | None = None
         for item, k in sorted(self.book.needed(action).items()):
             if view.count(item) < k:
                 step = self._solve(view, f"have({item},{k})", chain, depth + 1)
                 if step is None:
                     return None
                 total += step.cost
-                first = first or step.action
+                first = first or (step if step.action else None)
         for station in sorted(self.book.nearby.get(action, ())):
             if not view.has(f"near({station})"):
                 step = self._solve(view, f"near({station})", chain, depth + 1)
                 if step is None:
                     return None
                 total += step.cost
-                first = first or step.action
+                first = first or (step if step.action else None)
         for fluent in sorted(self.book.needs.get(action, ())):
             if view.has(fluent):
                 continue
@@ -225,10 +227,10 @@ class Planner:
                 target = fluent[7:-1]
                 if view.has(f"reachable({target})") and f"go_to({target})" not in self._blocked:
                     total += 3
-                    first = first or f"go_to({target})"
+                    first = first or Step(f"go_to({target})", 3, "")
                     continue
             return None
-        return Step(first or "", total, "")
+        return Step(first.action, total, "", first.seek) if first else Step("", total, "")
 
     def _doable_now(self, view: View, action: str) -> bool:
         """The world model's word on an action the beliefs say is not ready (only in the state now)."""
@@ -248,7 +250,7 @@ class Planner:
         if reqs is None:
             return None
         if reqs.action:
-            return Step(reqs.action, reqs.cost + 1, "")
+            return Step(reqs.action, reqs.cost + 1, "", reqs.seek)
         name, _, arg = action.partition("(")
         arg = arg[:-1]
         avoid = self.book.avoid.get(action, set())
@@ -264,7 +266,7 @@ class Planner:
                 return Step(action, 1, "")
             if view.has(f"reachable({target})"):
                 return Step(action, 4 if target not in CREATURES else 8, "")
-            return Step(EXPLORE, 25 if target not in CREATURES else 60, "")
+            return Step(EXPLORE, 25 if target not in CREATURES else 60, "", target)
         if name == "place":
             facing = view.facing
             if facing in self.placeable and f"facing({facing})" not in avoid:

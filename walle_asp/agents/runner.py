@@ -96,6 +96,34 @@ def action_universe(world) -> list[str]:
     return sorted(out)
 
 
+COMMON_NEIGHBOURS = {"coal": "stone", "iron": "stone", "diamond": "stone", "lava": "stone", "tree": "grass", "water": "sand"}
+"""Where common sense (Crafter's world generator) looks for a material: next to this one."""
+
+
+def neighbour_counts(scene) -> dict[str, Counter]:
+    """For each material seen, how often each other material is seen in its 8 neighbouring cells."""
+    import numpy as np
+
+    from ..envs.mars.world import MATERIALS
+
+    out: dict[str, Counter] = {}
+    mat = np.where(scene.seen, scene.material, 0).astype(np.int16)
+    padded = np.pad(mat, 1)
+    width, height = mat.shape
+    for index, name in enumerate(MATERIALS, start=1):
+        cells = np.argwhere(mat == index)
+        if not len(cells):
+            continue
+        counts: Counter = Counter()
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                if dx or dy:
+                    around = padded[cells[:, 0] + 1 + dx, cells[:, 1] + 1 + dy]
+                    counts.update(int(v) for v in around if v and v != index)
+        out[name] = Counter({MATERIALS[k - 1]: n for k, n in counts.items()})
+    return out
+
+
 def _prior_rules() -> RuleSet:
     from ..learning import default_prior
 
@@ -120,7 +148,7 @@ class AgentRun:
         self.seed = seed
         self.env = MarsEnv(self.world)
         self.scene = Scene(self.env.engine.area, beliefs=Beliefs(), learn_materials=True)
-        self.skills = Skills(self.env, self.scene, run_seed=seed)
+        self.skills = Skills(self.env, self.scene, run_seed=seed, stop_when_hurt=True)
         self.prior = prior or _prior_rules()
         self.actions = action_universe(self.world)
         self.prior_book = RecipeBook.from_kg(build(self.prior, actions=self.actions))
@@ -139,6 +167,11 @@ class AgentRun:
         self._rebuild([])
         self.tried: set[str] = set()
         self.learn_seconds = 0.0
+        self.seen_near: dict[str, Counter] = {}
+        if spec.kind == "oracle":
+            self.found_near = dict(self.world.terrain_neighbour)
+        else:
+            self.found_near = dict(COMMON_NEIGHBOURS)
         self.llm_client = None  # made on the first LLM proposer, shared by the run's episodes
 
     # ------------------------------------------------------------------ knowledge
@@ -223,7 +256,7 @@ class AgentRun:
             if action == EXPLORE:
                 action = self._experiment(facts, rng, blocked) if self.aligner is not None and self.spec.experiments and learning else None
                 if action is None:
-                    self._explore(rng)
+                    self._explore(rng, decision.seek)
                     facts = self.skills.state()
                     continue
             try:
@@ -257,6 +290,8 @@ class AgentRun:
             facts = self.skills.state() if not self.env.done else facts
         if learning and pending:
             self._learn(pending)
+        if self.aligner is not None and "scene" in self.spec.knowledge:
+            self._learn_where_things_are()
         info = self.env.info
         return EpisodeResult(
             world=self.world_name,
@@ -287,12 +322,32 @@ class AgentRun:
                         options.append(action)
         return rng.choice(sorted(options)) if options else None
 
-    def _explore(self, rng: random.Random) -> None:
-        """Walk toward the edge of the map seen so far (unrecorded moves)."""
+    def _learn_where_things_are(self) -> None:
+        """The scene graph's lesson of an episode: next to what each material was seen."""
+        for material, counts in neighbour_counts(self.scene).items():
+            self.seen_near.setdefault(material, Counter()).update(counts)
+            most, _ = self.seen_near[material].most_common(1)[0]
+            self.found_near[material] = most
+
+    def _explore(self, rng: random.Random, seek: str | None = None) -> None:
+        """Walk toward the edge of the map seen so far (unrecorded moves); when looking for a
+        material, toward the edge nearest to what it is believed to be found next to."""
         frontier = self.scene.frontier()
         moves: Sequence[str] = ()
         if frontier:
-            cell = rng.choice(frontier[:3])
+            near = self.found_near.get(seek) if seek else None
+            candidates = frontier[:3]
+            if near is not None:
+                import numpy as np
+
+                from ..envs.mars.world import MATERIALS
+
+                if near in MATERIALS:
+                    spots = np.argwhere(self.scene.seen & (self.scene.material == MATERIALS.index(near) + 1))
+                    if len(spots):
+                        ranked = sorted(frontier[:60], key=lambda c: (int(np.abs(spots - np.array(c)).sum(axis=1).min()), c))
+                        candidates = ranked[:3]
+            cell = rng.choice(candidates)
             moves = self.scene.path_to(cell) or ()
         if not moves:
             moves = [rng.choice(("left", "right", "up", "down"))] * 3
