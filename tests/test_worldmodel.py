@@ -143,13 +143,19 @@ def test_state_terms_are_canonicalised(model):
     assert model.predict(["has( wood , 2 )"], "place( table )") == ("near(table)",)
 
 
-def test_a_fluent_outside_the_universe_grounds_again(model):
+def test_a_fluent_outside_the_universe_grounds_again_where_the_rules_can_see_it(model):
     model.check(["has(wood,1)"], "place(table)")
     assert model.groundings == 1
     model.check(["has(wood,1)"], "place(table)")
     assert model.groundings == 1
-    model.check(["near(furnace)"], "place(table)")
+    # no rule of place(table) reads or makes near(furnace): it is carried over, not grounded
+    assert model.predict(["near(furnace)", "has(wood,2)"], "place(table)") == ("near(furnace)", "near(table)")
+    assert model.groundings == 1
+    model.check(["has(iron,1)"], "place(table)")  # a new item: its absence now counts as 0
     assert model.groundings == 2
+    model.check(["on(sand)"], "sleep")  # r_no_sleep_on_sand reads it
+    model.check(["on(grass)"], "sleep")
+    assert model.groundings == 4
 
 
 def test_a_new_count_of_a_known_item_reuses_the_grounding(model):

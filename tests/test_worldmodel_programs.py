@@ -32,6 +32,12 @@ fails(r_only_water,T) :- occurs(T,drink(X)), not occurs(T,drink(water)).
 fails(r_eat_none,T) :- occurs(T,eat(X)), count(T,X,0).
 % r_go_lava: lava is not walked to
 fails(r_go_lava,T) :- occurs(T,go_to(lava)).
+% r_crowded: nothing is placed in sight of two kinds of creature
+fails(r_crowded,T) :- occurs(T,place(X)), #count { C : holds(T,sees(C)) } >= 2.
+% dark/1: night away from a table
+dark(T) :- holds(T,night), not holds(T,near(table)).
+% r_dark: nothing is collected in the dark
+fails(r_dark,T) :- occurs(T,collect(X)), dark(T).
 effect(r_go,T,becomes(facing(X))) :- occurs(T,go_to(X)), not failed(T).
 effect(r_tree_wood,T,gained(wood,1)) :- occurs(T,collect(tree)), not failed(T).
 effect(r_table_cost,T,lost(wood,2)) :- occurs(T,place(table)), not failed(T).
@@ -43,7 +49,7 @@ may(r_sapling,T,gained(sapling,1)) :- occurs(T,collect(grass)), not failed(T).
 
 ACTIONS = ["place(table)", "collect(tree)", "collect(grass)", "make(wood_pickaxe)", "drink(water)", "drink(lava)",
            "eat(apple)", "eat(cow)", "go_to(tree)", "go_to(lava)", "sleep", "noop"]
-FLAGS = ["sleeping", "night", "near(table)", "facing(grass)", "on(sand)", "sees(cow)", "sees(zombie)"]
+FLAGS = ["sleeping", "night", "near(table)", "facing(grass)", "on(sand)", "sees(cow)", "sees(zombie)", "known(cow)"]
 
 
 @pytest.fixture(scope="module")

@@ -7,13 +7,16 @@
     model.verify(state, plan)               # PlanReport: first failing step (1-based), its rule, ...
 
 Each action has its own grounded one-step program (``encodings/plan.lp`` with horizon 1, the
-action as a fact, the rules that can fire on it and an explanation of each failure rule); the
-state is externals over a universe of fluents, left free and fixed for each solve by one array of
-assumptions. A check is one solve, not a grounding, and a plan of n steps is n solves, each on the
-state the last predicted. A state outside an action's universe grows the universe and grounds that
-action's program again; seeding the universe with an environment's whole vocabulary
-(``fluents=``, ``actions=``) grounds each action once. Step results are kept in a small LRU
-(the MPC loop checks a pair, then predicts it), dropped whenever the universe grows.
+action as a fact, the rules that can fire on it and an explanation of each failure rule). The
+fluents those rules can see or change are externals, left free and fixed for each solve by one
+array of assumptions; the others cannot matter to the step, so they are left out of the program
+and carried over to the next state as they are (what ``plan.lp``'s inertia would do). A check is
+one solve, not a grounding, and a plan of n steps is n solves, each on the state the last
+predicted. A state holding a fluent the action's program can see but was not grounded for (or a
+new item, whose absence counts as 0) grounds that program again; seeding the universe with an
+environment's whole vocabulary (``fluents=``, ``actions=``) grounds each action once. Step
+results are kept in a small LRU (the MPC loop checks a pair, then predicts it), dropped whenever
+the universe grows.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ from dataclasses import dataclass, field
 import clingo
 import clingo.ast as A
 
+from .astwalk import COMPARISONS, FLIPPED, has_variable, walk
 from .facts import asp_string
 from .records import Rule, RuleSet
 from .resources import encoding
@@ -36,15 +40,6 @@ from .terms import canonical_term
 
 log = logging.getLogger(__name__)
 
-_OPS = {
-    A.ComparisonOperator.LessThan: "<",
-    A.ComparisonOperator.LessEqual: "<=",
-    A.ComparisonOperator.GreaterThan: ">",
-    A.ComparisonOperator.GreaterEqual: ">=",
-    A.ComparisonOperator.Equal: "=",
-    A.ComparisonOperator.NotEqual: "!=",
-}
-_FLIP = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "=": "=", "!=": "!="}
 
 
 @dataclass(frozen=True)
@@ -154,12 +149,12 @@ def _explanation(rule: Rule) -> str:
                 continue
             atom = lit.atom
             if atom.ast_type == A.ASTType.Comparison and len(atom.guards) == 1:
-                left, op, right = atom.term, _OPS[atom.guards[0].comparison], atom.guards[0].term
+                left, op, right = atom.term, COMPARISONS[atom.guards[0].comparison], atom.guards[0].term
                 if left.ast_type == A.ASTType.Variable and left.name in counts:
                     out.append(f'why({rule.id},{t},count_cmp({counts[left.name]},{left},"{op}",{right})) :- {body}.')
                     conditions += 1
                 elif right.ast_type == A.ASTType.Variable and right.name in counts:
-                    out.append(f'why({rule.id},{t},count_cmp({counts[right.name]},{right},"{_FLIP[op]}",{left})) :- {body}.')
+                    out.append(f'why({rule.id},{t},count_cmp({counts[right.name]},{right},"{FLIPPED[op]}",{left})) :- {body}.')
                     conditions += 1
                 continue
             if atom.ast_type != A.ASTType.SymbolicAtom or atom.symbol.ast_type != A.ASTType.Function:
@@ -230,21 +225,100 @@ def _action_patterns(clause: str) -> tuple[tuple[tuple, ...], ...]:
     return tuple(out)
 
 
+_SILENT = {("occurs", 2), ("situation", 1), ("item", 1), ("failed", 1), ("fails", 2), ("why", 3)}
+"""Predicates a rule may mention that read no fluent."""
+
+
+@dataclass(frozen=True)
+class _Reads:
+    """What statements can see or change of a state: fluents matching ``fluents`` (held, made or
+    ended), the counts of items matching ``items`` (counted, gained or lost), or ``everything``."""
+
+    fluents: tuple[tuple, ...] = ()
+    items: tuple[tuple, ...] = ()
+    everything: bool = False
+
+    def __or__(self, other: "_Reads") -> "_Reads":
+        return _Reads(self.fluents + other.fluents, self.items + other.items, self.everything or other.everything)
+
+    def sees(self, fluent: clingo.Symbol, functional: tuple[str, ...]) -> bool:
+        if self.everything or any(_may_match(p, fluent) for p in self.fluents):
+            return True
+        if fluent.name == "has" and len(fluent.arguments) == 2:
+            return any(_may_match(p, fluent.arguments[0]) for p in self.items)
+        # a fluent of a functional kind is replaced when another of its kind is made
+        return fluent.name in functional and any(p[0] == "any" or p[0] == "fun" and p[1] == fluent.name for p in self.fluents)
+
+
+def _reads(text: str, aux: set[tuple[str, int]]) -> _Reads:
+    """What the statements of ``text`` read or change of the state (``aux``: predicates rules define)."""
+    fluents: list[tuple] = []
+    items: list[tuple] = []
+    everything = False
+
+    def visit(stm: A.AST) -> None:
+        nonlocal everything
+        for node in walk(stm):
+            if node.ast_type != A.ASTType.SymbolicAtom:
+                continue
+            sym = node.symbol
+            if sym.ast_type != A.ASTType.Function:
+                everything = True
+                continue
+            sig = (sym.name, len(sym.arguments))
+            if sig == ("holds", 2):
+                fluents.append(_pattern(sym.arguments[1]))
+            elif sig == ("count", 3):
+                items.append(_pattern(sym.arguments[1]))
+            elif sig in (("effect", 3), ("may", 3)):
+                effect = _pattern(sym.arguments[2])
+                if effect[0] == "fun" and effect[1] in ("becomes", "stops") and len(effect[2]) == 1:
+                    fluents.append(effect[2][0])
+                elif effect[0] == "fun" and effect[1] in ("gained", "lost") and len(effect[2]) == 2:
+                    items.append(effect[2][0])
+                else:
+                    everything = True
+            elif sig not in _SILENT and sig not in aux:
+                everything = True
+
+    parse_ast(Source("<rule>", text), visit)
+    return _Reads(tuple(fluents), tuple(items), everything)
+
+
 @dataclass(frozen=True)
 class _RuleText:
-    """A rule's clauses and explanation, and whether an action's program needs them: a statement
-    whose positive ``occurs`` literals cannot match the action never fires in its program."""
+    """A rule's clauses and explanation, whether an action's program needs them (a statement whose
+    positive ``occurs`` literals cannot match the action never fires in its program) and what of
+    the state they read or change."""
 
     clause: str
     why: str
     patterns: tuple[tuple[tuple, ...], ...]
+    reads: _Reads
 
     @classmethod
-    def of(cls, rule: Rule) -> "_RuleText":
-        return cls(rule.clause, _explanation(rule), _action_patterns(rule.clause))
+    def of(cls, rule: Rule, aux: set[tuple[str, int]]) -> "_RuleText":
+        why = _explanation(rule)
+        return cls(rule.clause, why, _action_patterns(rule.clause), _reads(rule.clause + "\n" + why, aux))
 
     def applies_to(self, action: clingo.Symbol) -> bool:
         return not self.patterns or any(all(_may_match(p, action) for p in stm) for stm in self.patterns)
+
+
+def _heads(rulesets: Sequence[RuleSet]) -> set[tuple[str, int]]:
+    """The predicates the rules define."""
+    out: set[tuple[str, int]] = set()
+
+    def visit(stm: A.AST) -> None:
+        if stm.ast_type == A.ASTType.Rule and stm.head.ast_type == A.ASTType.Literal and stm.head.atom.ast_type == A.ASTType.SymbolicAtom:
+            sym = stm.head.atom.symbol
+            if sym.ast_type == A.ASTType.Function:
+                out.add((sym.name, len(sym.arguments)))
+
+    for rs in rulesets:
+        for rule in rs.rules:
+            parse_ast(Source(rule.id, rule.clause), visit)
+    return out
 
 
 def _requirement(rule: str, x: clingo.Symbol) -> Requirement | None:
@@ -281,17 +355,6 @@ def _effect_items(rulesets: Sequence[RuleSet]) -> set[str]:
     return out
 
 
-def _has_variable(node: A.AST) -> bool:
-    if node.ast_type == A.ASTType.Variable:
-        return True
-    for key in node.child_keys:
-        child = getattr(node, key)
-        children = [child] if isinstance(child, A.AST) else (child or [])
-        if any(isinstance(c, A.AST) and _has_variable(c) for c in children):
-            return True
-    return False
-
-
 def _effect_fluents(rulesets: Sequence[RuleSet]) -> set[str]:
     """Ground fluents that effect and chance rules make true: they belong to the universe."""
     out = set()
@@ -303,7 +366,7 @@ def _effect_fluents(rulesets: Sequence[RuleSet]) -> set[str]:
                         effect = stm.head.atom.symbol.arguments[2]
                         if effect.ast_type == A.ASTType.Function and effect.name == "becomes" and len(effect.arguments) == 1:
                             fluent = effect.arguments[0]
-                            if not _has_variable(fluent):
+                            if not has_variable(fluent):
                                 out.add(canonical_term(str(fluent)))
                 parse_ast(Source(rule.id, rule.clause), visit)
     return out
@@ -340,11 +403,14 @@ def _parse_shown(sym: clingo.Symbol) -> tuple:
 
 @dataclass
 class _Program:
-    """One action's grounded step: the state as externals, all assumed false but the true ones."""
+    """One action's grounded step. The fluents its rules can see or change are externals, all
+    assumed false but the true ones; the others (``passive``) hold after a successful step iff
+    they held before, so they stay out of the program and are carried over."""
 
     session: Session
     fluents: frozenset[str]
     items_version: int
+    reads: _Reads
     position: dict[str, int]
     all_false: list[int]
     shown: dict[clingo.Symbol, tuple] = field(default_factory=dict)
@@ -356,6 +422,9 @@ class _Program:
             if i is not None:
                 out[i] = -out[i]
         return out
+
+    def passive(self, state: Iterable[str]) -> list[str]:
+        return [f for f in state if f not in self.position]
 
 
 @dataclass
@@ -378,13 +447,14 @@ class WorldModel:
 
     def __post_init__(self) -> None:
         self.rulesets = list(self.rulesets)
-        self._rule_texts = [_RuleText.of(rule) for rs in self.rulesets for rule in rs.rules]
+        aux = _heads(self.rulesets)
+        self._rule_texts = [_RuleText.of(rule, aux) for rs in self.rulesets for rule in rs.rules]
         self._encodings = [Source.from_file(encoding("base.lp")), Source.from_file(encoding("plan.lp"))]
         named, _ = referenced_items(self.rulesets)
         seed, self.fluents = set(self.fluents), set()
         self._items: set[str] = set()
         self._items_version = 0
-        self._universe_text: str | None = None
+        self._symbols: dict[str, clingo.Symbol] = {}
         self._programs: OrderedDict[str, _Program] = OrderedDict()
         self._cache: OrderedDict[tuple[str, tuple[str, ...]], _Step] = OrderedDict()
         self._init_fluent: dict[clingo.Symbol, str] = {}
@@ -407,7 +477,6 @@ class WorldModel:
                 if item not in self._items:
                     self._items.add(item)
                     self._items_version += 1
-        self._universe_text = None
 
     def _grow(self, state: Iterable[str], actions: Iterable[str]) -> None:
         """Add unseen fluents and actions to the universe. Cached steps are dropped when fluents
@@ -421,28 +490,37 @@ class WorldModel:
         if new_a:
             self.actions |= {canonical_term(a) for a in new_a}
 
-    def _universe(self) -> str:
-        if self._universe_text is None:
-            lines = [f"item({i})." for i in sorted(self._items)]
-            lines += [f"kind({name}(X),{name}) :- state({name}(X),_)." for name in self.functional]
-            lines += [f"fluent({f})." for f in sorted(self.fluents)]
-            lines.append("#external init(F) : fluent(F). [free]")
-            self._universe_text = "\n".join(lines) + "\n"
-        return self._universe_text
+    def _symbol(self, fluent: str) -> clingo.Symbol:
+        sym = self._symbols.get(fluent)
+        if sym is None:
+            sym = self._symbols[fluent] = clingo.parse_term(fluent)
+        return sym
+
+    def _universe(self, fluents: Iterable[str]) -> str:
+        lines = [f"item({i})." for i in sorted(self._items)]
+        lines += [f"kind({name}(X),{name}) :- state({name}(X),_)." for name in self.functional]
+        lines += [f"fluent({f})." for f in sorted(fluents)]
+        lines.append("#external init(F) : fluent(F). [free]")
+        return "\n".join(lines) + "\n"
 
     def _program(self, action: str, state: tuple[str, ...]) -> _Program:
         g = self._programs.get(action)
-        if g is not None and g.items_version == self._items_version and g.fluents.issuperset(state):
-            self._programs.move_to_end(action)
-            return g
+        if g is not None and g.items_version == self._items_version:
+            if g.fluents.issuperset(state) or not any(f not in g.fluents and g.reads.sees(self._symbol(f), self.functional) for f in state):
+                self._programs.move_to_end(action)
+                return g
+        term = clingo.parse_term(action)
+        rules = [r for r in self._rule_texts if r.applies_to(term)]
+        reads = _Reads()
+        for r in rules:
+            reads |= r.reads
+        seen = [f for f in self.fluents if reads.sees(self._symbol(f), self.functional)]
         session = Session(["-c", "horizon=1", "-c", f"max_count={self.max_count}", "-c", "show_states=0"])
         for source in self._encodings:
             session.add(source)
-        term = clingo.parse_term(action)
-        rules = [r for r in self._rule_texts if r.applies_to(term)]
         session.add(Source("<rules>", "".join(r.clause + "\n" for r in rules)))
         session.add(Source("<explanations>", "".join(r.why for r in rules) + _WHY_SHOW))
-        session.add(Source("<universe>", self._universe() + f"plan({action},1).\n" + _SHOWS))
+        session.add(Source("<universe>", self._universe(seen) + f"plan({action},1).\n" + _SHOWS))
         session.ground()
         position: dict[str, int] = {}
         all_false: list[int] = []
@@ -453,13 +531,13 @@ class WorldModel:
                 fluent = self._init_fluent[sym] = str(sym.arguments[0])
             position[fluent] = len(all_false)
             all_false.append(-sa.literal)
-        g = _Program(session, frozenset(self.fluents), self._items_version, position, all_false)
+        g = _Program(session, frozenset(self.fluents), self._items_version, reads, position, all_false)
         self._programs[action] = g
         self._programs.move_to_end(action)
         while len(self._programs) > max(1, self.max_programs):
             self._programs.popitem(last=False)
         self.groundings += 1
-        log.debug("world model grounded for %s: %d fluents", action, len(position))
+        log.debug("world model grounded for %s: %d of %d fluents", action, len(position), len(self.fluents))
         return g
 
     # ------------------------------------------------------------- the judge
@@ -492,6 +570,8 @@ class WorldModel:
                     missing.append(value[1])
             elif tag == "effect":
                 effects.append(value)
+        if not rules:
+            nxt += g.passive(state)
         rules.sort()
         by_rule = [req for rule in rules for req in _sorted_requirements(r for r in missing if r.rule == rule)]
         step = _Step(not rules, tuple(sorted(nxt)), tuple(rules), tuple(by_rule), tuple(sorted(effects)))
