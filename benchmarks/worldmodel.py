@@ -193,7 +193,7 @@ def _seeded(rulesets: list[RuleSet], kg, work: Workload) -> dict:
 
 
 def _program_size(model: WorldModel) -> dict:
-    """Median and largest atoms and rules over the model's grounded action programs."""
+    """Median and largest atoms, and median rules, over the model's grounded action programs."""
     sizes = [p.session.control.statistics["problem"]["lp"] for p in model._programs.values()]
     atoms, rules = [int(s["atoms"]) for s in sizes], [int(s["rules"]) for s in sizes]
     return {"programs": len(sizes), "atoms": int(statistics.median(atoms)), "atoms_max": max(atoms), "rules": int(statistics.median(rules))}
@@ -241,7 +241,8 @@ def _breakdown(model: WorldModel, plans) -> dict:
         "parse_ms": med(parse),
         "python_rest_ms": round(med(step) - med(build) - med(solve) - med(parse), 4),
         "steps": len(steps),
-        "externals": len(next(iter(model._programs.values())).position),
+        "externals": int(statistics.median(len(p.position) for p in model._programs.values())),
+        "fluents": len(model.fluents),
         "program": _program_size(model),
     }
 
@@ -351,7 +352,7 @@ def print_table(results: list[dict], work: Workload, horizon: int) -> None:
         print(f"{'':28} mpc: check {mpc['check']['median_ms']} ms, then predict of the same pair {mpc['predict_after_check']['median_ms']} ms (cached)")
         print(f"{'':28} verify: {v['steps_checked_mean']} steps a plan on average, {v['full_plans']} plans run through, {v['per_solved_step_ms']} ms a solved step")
         print(f"{'':28} a warm step: {b['step_ms']} ms = assumptions {b['assumptions_ms']} + solve {b['solve_ms']} + parse {b['parse_ms']} + other {b['python_rest_ms']}; "
-              f"{b['externals']} externals; per action "
+              f"externals {b['externals']} of {b['fluents']} fluents; per action "
               f"{b['program']['atoms']} atoms (max {b['program']['atoms_max']}) / {b['program']['rules']} rules, {b['program']['programs']} programs")
         u = r["seeded_universe"]
         print(f"{'':28} universe seeded with the Mars vocabulary: first call {u['first_call_ms']} ms, then check {u['cold']['median_ms']} / "

@@ -26,6 +26,7 @@ import re
 from collections import OrderedDict
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import clingo
 import clingo.ast as A
@@ -184,25 +185,35 @@ _ANY = ("any",)
 _CONSTANT = re.compile(r"[a-z_][A-Za-z0-9_']*")
 
 
+def _plain(sym: clingo.Symbol) -> tuple:
+    """A ground term as plain data, to match patterns against without calling into clingo."""
+    if sym.type == clingo.SymbolType.Function:
+        return ("f", sym.name, tuple(_plain(a) for a in sym.arguments))
+    if sym.type == clingo.SymbolType.Number:
+        return ("n", sym.number)
+    return ("x", str(sym))
+
+
 def _pattern(term: A.AST) -> tuple:
-    """An action term of a rule body as plain data: ("sym", symbol), ("fun", name, args) or _ANY
+    """A term of a rule body as plain data: ("sym", ground term), ("fun", name, args) or _ANY
     (a variable, arithmetic, a pool: anything may match it)."""
     if term.ast_type == A.ASTType.SymbolicTerm:
-        return ("sym", term.symbol)
+        return ("sym", _plain(term.symbol))
     if term.ast_type == A.ASTType.Function and not term.external:
         return ("fun", term.name, tuple(_pattern(t) for t in term.arguments))
     return _ANY
 
 
-def _may_match(pattern: tuple, action: clingo.Symbol) -> bool:
-    """False only when ``pattern`` cannot unify with the ground ``action``."""
-    if pattern[0] == "sym":
-        return pattern[1] == action
-    if pattern[0] == "fun":
+def _may_match(pattern: tuple, term: tuple) -> bool:
+    """False only when ``pattern`` cannot unify with the ground ``term`` (both plain data)."""
+    kind = pattern[0]
+    if kind == "sym":
+        return pattern[1] == term
+    if kind == "fun":
         _, name, args = pattern
-        if action.type != clingo.SymbolType.Function or action.name != name or len(action.arguments) != len(args):
+        if term[0] != "f" or term[1] != name or len(term[2]) != len(args):
             return False
-        return all(_may_match(p, a) for p, a in zip(args, action.arguments))
+        return all(_may_match(p, t) for p, t in zip(args, term[2]))
     return True
 
 
@@ -232,32 +243,71 @@ _SILENT = {("occurs", 2), ("situation", 1), ("item", 1), ("failed", 1), ("fails"
 @dataclass(frozen=True)
 class _Reads:
     """What statements can see or change of a state: fluents matching ``fluents`` (held, made or
-    ended), the counts of items matching ``items`` (counted, gained or lost), or ``everything``."""
+    ended), the counts of items matching ``items`` (counted, gained or lost), or ``everything``;
+    and the predicates they define (``heads``) and mention beyond the vocabulary (``others``: a
+    predicate no rule defines could be anything, so it stands for everything)."""
 
     fluents: tuple[tuple, ...] = ()
     items: tuple[tuple, ...] = ()
     everything: bool = False
+    heads: frozenset[tuple[str, int]] = frozenset()
+    others: frozenset[tuple[str, int]] = frozenset()
 
     def __or__(self, other: "_Reads") -> "_Reads":
-        return _Reads(self.fluents + other.fluents, self.items + other.items, self.everything or other.everything)
+        return _Reads(self.fluents + other.fluents, self.items + other.items, self.everything or other.everything,
+                      self.heads | other.heads, self.others | other.others)
 
-    def sees(self, fluent: clingo.Symbol, functional: tuple[str, ...]) -> bool:
-        if self.everything or any(_may_match(p, fluent) for p in self.fluents):
+
+def _signature(pattern: tuple) -> tuple[str, int] | None:
+    if pattern[0] == "fun":
+        return pattern[1], len(pattern[2])
+    if pattern[0] == "sym" and pattern[1][0] == "f":
+        return pattern[1][1], len(pattern[1][2])
+    return None
+
+
+class _Sight:
+    """Which fluents a program's rules (their :class:`_Reads`) can see or change, indexed by the
+    fluents' names: a fluent one of them may match, a count of an item one of them may match, or
+    a fluent of a functional kind when one of its kind may be made (it would be replaced)."""
+
+    def __init__(self, reads: _Reads, functional: tuple[str, ...], defined: set[tuple[str, int]]):
+        self.everything = reads.everything or _ANY in reads.fluents or bool(reads.others - defined)
+        self.by_signature: dict[tuple[str, int], list[tuple]] = {}
+        for pattern in set(reads.fluents):
+            signature = _signature(pattern)
+            if signature is not None:
+                self.by_signature.setdefault(signature, []).append(pattern)
+        self.kinds = {name for name, _ in self.by_signature} & set(functional)
+        self.any_item = _ANY in reads.items
+        self.items = set(reads.items)
+
+    def sees(self, fluent: tuple) -> bool:
+        """``fluent`` as plain data (:func:`_plain`)."""
+        if self.everything:
             return True
-        if fluent.name == "has" and len(fluent.arguments) == 2:
-            return any(_may_match(p, fluent.arguments[0]) for p in self.items)
-        # a fluent of a functional kind is replaced when another of its kind is made
-        return fluent.name in functional and any(p[0] == "any" or p[0] == "fun" and p[1] == fluent.name for p in self.fluents)
+        _, name, args = fluent
+        if any(_may_match(p, fluent) for p in self.by_signature.get((name, len(args)), ())):
+            return True
+        if name == "has" and len(args) == 2:
+            return self.any_item or any(_may_match(p, args[0]) for p in self.items)
+        return name in self.kinds
 
 
-def _reads(text: str, aux: set[tuple[str, int]]) -> _Reads:
-    """What the statements of ``text`` read or change of the state (``aux``: predicates rules define)."""
+def _reads(text: str) -> _Reads:
+    """What the statements of ``text`` read or change of the state."""
     fluents: list[tuple] = []
     items: list[tuple] = []
+    heads: set[tuple[str, int]] = set()
+    others: set[tuple[str, int]] = set()
     everything = False
 
     def visit(stm: A.AST) -> None:
         nonlocal everything
+        if stm.ast_type == A.ASTType.Rule and stm.head.ast_type == A.ASTType.Literal and stm.head.atom.ast_type == A.ASTType.SymbolicAtom:
+            head = stm.head.atom.symbol
+            if head.ast_type == A.ASTType.Function:
+                heads.add((head.name, len(head.arguments)))
         for node in walk(stm):
             if node.ast_type != A.ASTType.SymbolicAtom:
                 continue
@@ -278,11 +328,11 @@ def _reads(text: str, aux: set[tuple[str, int]]) -> _Reads:
                     items.append(effect[2][0])
                 else:
                     everything = True
-            elif sig not in _SILENT and sig not in aux:
-                everything = True
+            elif sig not in _SILENT:
+                others.add(sig)
 
     parse_ast(Source("<rule>", text), visit)
-    return _Reads(tuple(fluents), tuple(items), everything)
+    return _Reads(tuple(fluents), tuple(items), everything, frozenset(heads), frozenset(others - heads))
 
 
 @dataclass(frozen=True)
@@ -296,29 +346,15 @@ class _RuleText:
     patterns: tuple[tuple[tuple, ...], ...]
     reads: _Reads
 
-    @classmethod
-    def of(cls, rule: Rule, aux: set[tuple[str, int]]) -> "_RuleText":
-        why = _explanation(rule)
-        return cls(rule.clause, why, _action_patterns(rule.clause), _reads(rule.clause + "\n" + why, aux))
-
-    def applies_to(self, action: clingo.Symbol) -> bool:
+    def applies_to(self, action: tuple) -> bool:
+        """``action`` as plain data (:func:`_plain`)."""
         return not self.patterns or any(all(_may_match(p, action) for p in stm) for stm in self.patterns)
 
 
-def _heads(rulesets: Sequence[RuleSet]) -> set[tuple[str, int]]:
-    """The predicates the rules define."""
-    out: set[tuple[str, int]] = set()
-
-    def visit(stm: A.AST) -> None:
-        if stm.ast_type == A.ASTType.Rule and stm.head.ast_type == A.ASTType.Literal and stm.head.atom.ast_type == A.ASTType.SymbolicAtom:
-            sym = stm.head.atom.symbol
-            if sym.ast_type == A.ASTType.Function:
-                out.add((sym.name, len(sym.arguments)))
-
-    for rs in rulesets:
-        for rule in rs.rules:
-            parse_ast(Source(rule.id, rule.clause), visit)
-    return out
+@lru_cache(maxsize=65536)
+def _rule_text(rule: Rule) -> _RuleText:
+    why = _explanation(rule)
+    return _RuleText(rule.clause, why, _action_patterns(rule.clause), _reads(rule.clause + "\n" + why))
 
 
 def _requirement(rule: str, x: clingo.Symbol) -> Requirement | None:
@@ -410,7 +446,7 @@ class _Program:
     session: Session
     fluents: frozenset[str]
     items_version: int
-    reads: _Reads
+    sight: _Sight
     position: dict[str, int]
     all_false: list[int]
     shown: dict[clingo.Symbol, tuple] = field(default_factory=dict)
@@ -447,14 +483,14 @@ class WorldModel:
 
     def __post_init__(self) -> None:
         self.rulesets = list(self.rulesets)
-        aux = _heads(self.rulesets)
-        self._rule_texts = [_RuleText.of(rule, aux) for rs in self.rulesets for rule in rs.rules]
+        self._rule_texts = [_rule_text(rule) for rs in self.rulesets for rule in rs.rules]
+        self._defined = set().union(*(r.reads.heads for r in self._rule_texts))
         self._encodings = [Source.from_file(encoding("base.lp")), Source.from_file(encoding("plan.lp"))]
         named, _ = referenced_items(self.rulesets)
         seed, self.fluents = set(self.fluents), set()
         self._items: set[str] = set()
         self._items_version = 0
-        self._symbols: dict[str, clingo.Symbol] = {}
+        self._plain: dict[str, tuple] = {}
         self._programs: OrderedDict[str, _Program] = OrderedDict()
         self._cache: OrderedDict[tuple[str, tuple[str, ...]], _Step] = OrderedDict()
         self._init_fluent: dict[clingo.Symbol, str] = {}
@@ -490,11 +526,12 @@ class WorldModel:
         if new_a:
             self.actions |= {canonical_term(a) for a in new_a}
 
-    def _symbol(self, fluent: str) -> clingo.Symbol:
-        sym = self._symbols.get(fluent)
-        if sym is None:
-            sym = self._symbols[fluent] = clingo.parse_term(fluent)
-        return sym
+    def _term(self, text: str) -> tuple:
+        """A fluent or action as plain data."""
+        term = self._plain.get(text)
+        if term is None:
+            term = self._plain[text] = _plain(clingo.parse_term(text))
+        return term
 
     def _universe(self, fluents: Iterable[str]) -> str:
         lines = [f"item({i})." for i in sorted(self._items)]
@@ -506,15 +543,16 @@ class WorldModel:
     def _program(self, action: str, state: tuple[str, ...]) -> _Program:
         g = self._programs.get(action)
         if g is not None and g.items_version == self._items_version:
-            if g.fluents.issuperset(state) or not any(f not in g.fluents and g.reads.sees(self._symbol(f), self.functional) for f in state):
+            if g.fluents.issuperset(state) or not any(f not in g.fluents and g.sight.sees(self._term(f)) for f in state):
                 self._programs.move_to_end(action)
                 return g
-        term = clingo.parse_term(action)
+        term = self._term(action)
         rules = [r for r in self._rule_texts if r.applies_to(term)]
         reads = _Reads()
         for r in rules:
             reads |= r.reads
-        seen = [f for f in self.fluents if reads.sees(self._symbol(f), self.functional)]
+        sight = _Sight(reads, self.functional, self._defined)
+        seen = [f for f in self.fluents if sight.sees(self._term(f))]
         session = Session(["-c", "horizon=1", "-c", f"max_count={self.max_count}", "-c", "show_states=0"])
         for source in self._encodings:
             session.add(source)
@@ -531,7 +569,7 @@ class WorldModel:
                 fluent = self._init_fluent[sym] = str(sym.arguments[0])
             position[fluent] = len(all_false)
             all_false.append(-sa.literal)
-        g = _Program(session, frozenset(self.fluents), self._items_version, reads, position, all_false)
+        g = _Program(session, frozenset(self.fluents), self._items_version, sight, position, all_false)
         self._programs[action] = g
         self._programs.move_to_end(action)
         while len(self._programs) > max(1, self.max_programs):
