@@ -195,6 +195,8 @@ class Skills:
 
     def _do_sleep(self, _):
         before, observation = self._snapshot()
+        if self.env.player.inventory["energy"] < self.env.world.items["energy"].max:
+            self._take_cover()
         info = self.primitive("sleep")
         accepted = info["outcome"].success
         while accepted and self.env.player.sleeping and not self.env.done and self._left() > 0:
@@ -281,12 +283,7 @@ class Skills:
         before, observation = self._snapshot()
         if not self._is_night():
             return before, observation, "shelter", False, "shelter: it is not night", False
-        cell = self._nook()
-        for move in (self.scene.path_to(cell) or ()) if cell is not None else ():
-            if self.env.done or self._left() <= 1:
-                break
-            self.primitive(f"move_{move}")
-        self._wall_up()
+        self._take_cover()
         slept = False
         waited = 0
         while (self._is_night() or (self._creatures_near() and waited < MORNING_WAIT)) and not self.env.done and self._left() > 0:
@@ -305,6 +302,16 @@ class Skills:
         self._unwall()
         alive = not self.env.done or self.env.step_count >= self.env.engine.length
         return before, observation, "shelter", alive and not self.env.player.health <= 0, f"shelter: {'survived the night' if alive else 'died'}", True
+
+    def _take_cover(self) -> None:
+        """Walk to the nearest known nook and wall up what can be walled (sleeping in the open is
+        how players die: a zombie hits a sleeper for 7)."""
+        cell = self._nook()
+        for move in (self.scene.path_to(cell) or ()) if cell is not None else ():
+            if self.env.done or self._left() <= 2:
+                break
+            self.primitive(f"move_{move}")
+        self._wall_up()
 
     def _creatures_near(self, radius: int = 4) -> bool:
         """Zombies linger after a night: wait for them to thin out before leaving a shelter."""

@@ -79,6 +79,10 @@ class Planner:
     tries: dict[tuple[str, str], list[int]] = field(default_factory=dict)
     judge: Callable[[frozenset[str], str], bool] | None = None
     """The world model, when there is one: asked about an action the planner's beliefs hold back."""
+    advisor: Callable[[str], list[tuple[str, int | None, float | None]]] | None = None
+    """The world model's knowledge graph, when there is one: asked what produces an item when no
+    way the planner believes in works."""
+    asked: set[str] = field(default_factory=set)
 
     def observe(self, action: str, success: bool, gained: Iterable[str]) -> None:
         """Count, per producer believed in, how often doing it gave the item: a producer that keeps
@@ -168,6 +172,15 @@ class Planner:
     def _have(self, view: View, item: str, n: int, chain, depth) -> Step | None:
         if view.count(item) >= n:
             return Step("", 0, "")
+        best = self._best_producer(view, item, n, chain, depth)
+        if best is None and self.advisor is not None and item not in self.asked:
+            self.asked.add(item)
+            for action, amount, p in self.advisor(item):
+                self.book.produces[item].setdefault(action, (amount or 1, 1.0 if p is None else p))
+            best = self._best_producer(view, item, n, chain, depth)
+        return best
+
+    def _best_producer(self, view: View, item: str, n: int, chain, depth) -> Step | None:
         best = None
         for action, (amount, believed) in sorted(self.book.produces.get(item, {}).items()):
             p = self.chance(action, item, believed)

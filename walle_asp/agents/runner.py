@@ -237,6 +237,8 @@ class AgentRun:
         planner = self._proposer()
         if self.model is not None and self.spec.knowledge_in == "model":
             planner.judge = lambda facts, action: self.model.check(sorted(facts), action).ok
+            if self.kg is not None:
+                planner.advisor = lambda item: self.kg.producers(item)
         mpc = MPC(planner, self.model if "rules" in self.spec.knowledge or "kg" in self.spec.knowledge else None, self.spec.rounds, self.spec.lookahead)
         learning = self.aligner is not None and index < self.spec.learn_episodes
         blocked_until: dict[str, int] = {}
@@ -254,7 +256,8 @@ class AgentRun:
             predicted_failures += len(decision.feedback)
             action = decision.action
             if action == EXPLORE:
-                action = self._experiment(facts, rng, blocked) if self.aligner is not None and self.spec.experiments and learning else None
+                curious = self.aligner is not None and self.spec.experiments and learning
+                action = self._experiment(facts, rng, blocked) if curious else None
                 if action is None:
                     self._explore(rng, decision.seek)
                     facts = self.skills.state()
@@ -285,6 +288,8 @@ class AgentRun:
                     pending, mispredicted_since = [], 0
                     mpc.model = self.model if mpc.model is not None else None
                     planner.book = self._book() if self.spec.knowledge_in == "prompt" else planner.book
+                    if isinstance(planner, Planner):
+                        planner.asked.clear()
             elif decision.predicted_ok is not None and decision.predicted_ok != t.success and not t.stochastic:
                 mispredictions += 1
             facts = self.skills.state() if not self.env.done else facts
