@@ -118,6 +118,13 @@ def test_each_action_is_grounded_once_and_only_the_rules_that_can_fire_on_it(rul
     heads = {sa.symbol.name for sa in program.symbolic_atoms if sa.symbol.name in ("fails", "effect", "may", "busy")}
     assert heads == {"fails", "effect"}  # r_asleep (any action) and r_go; no table, making or sapling rules
     assert {str(sa.symbol.arguments[0]) for sa in program.symbolic_atoms.by_signature("fails", 2)} == {"r_asleep"}
+    # its state externals: what r_asleep and dark/1 (which may fire on any action) read, and what
+    # r_go makes (a facing replaces a facing); counts, and fluents no rule reads, are carried over
+    assert set(model._programs["go_to(tree)"].position) == {"sleeping", "near(table)", "facing(tree)"}
+    assert model.predict(["known(cow)", "has(wood,2)"], "go_to(tree)") == ("facing(tree)", "has(wood,2)", "known(cow)")
+    assert model.groundings == 2
+    assert model.predict(["known(cow)", "facing(grass)"], "go_to(tree)") == ("facing(tree)", "known(cow)")
+    assert model.groundings == 3
 
 
 def test_a_repeated_pair_is_answered_from_the_cache(rules):

@@ -217,20 +217,33 @@ def _may_match(pattern: tuple, term: tuple) -> bool:
     return True
 
 
-def _action_patterns(clause: str) -> tuple[tuple[tuple, ...], ...]:
-    """Per statement of ``clause``: the action terms of its positive ``occurs/2`` body literals."""
-    out: list[tuple[tuple, ...]] = []
+@dataclass(frozen=True)
+class _Guard:
+    """What a statement's positive body needs: an action matching each of ``actions`` (its
+    ``occurs/2`` literals) and an atom of each predicate in ``needs``."""
+
+    actions: tuple[tuple, ...]
+    needs: frozenset[tuple[str, int]]
+
+
+def _guards(clause: str) -> tuple[_Guard, ...]:
+    """The guard of each statement of ``clause``."""
+    out: list[_Guard] = []
 
     def visit(stm: A.AST) -> None:
         if stm.ast_type != A.ASTType.Rule:
             return
-        patterns = []
+        actions, needs = [], set()
         for lit in stm.body:
             if lit.ast_type == A.ASTType.Literal and lit.sign == A.Sign.NoSign and lit.atom.ast_type == A.ASTType.SymbolicAtom:
                 sym = lit.atom.symbol
-                if sym.ast_type == A.ASTType.Function and sym.name == "occurs" and len(sym.arguments) == 2:
-                    patterns.append(_pattern(sym.arguments[1]))
-        out.append(tuple(patterns))
+                if sym.ast_type != A.ASTType.Function:
+                    continue
+                if sym.name == "occurs" and len(sym.arguments) == 2:
+                    actions.append(_pattern(sym.arguments[1]))
+                else:
+                    needs.add((sym.name, len(sym.arguments)))
+        out.append(_Guard(tuple(actions), frozenset(needs)))
 
     parse_ast(Source("<rule>", clause), visit)
     return tuple(out)
@@ -338,23 +351,26 @@ def _reads(text: str) -> _Reads:
 @dataclass(frozen=True)
 class _RuleText:
     """A rule's clauses and explanation, whether an action's program needs them (a statement whose
-    positive ``occurs`` literals cannot match the action never fires in its program) and what of
-    the state they read or change."""
+    positive ``occurs`` literals cannot match the action, or that needs a predicate no statement
+    that may fire defines, never fires in its program) and what of the state they read or change."""
 
     clause: str
     why: str
-    patterns: tuple[tuple[tuple, ...], ...]
+    guards: tuple[_Guard, ...]
     reads: _Reads
 
-    def applies_to(self, action: tuple) -> bool:
-        """``action`` as plain data (:func:`_plain`)."""
-        return not self.patterns or any(all(_may_match(p, action) for p in stm) for stm in self.patterns)
+    def may_fire(self, action: tuple, defined: set[tuple[str, int]], possible: set[tuple[str, int]]) -> bool:
+        """Whether some statement may fire on ``action`` (plain data, :func:`_plain`) when of the
+        predicates the rules define (``defined``) only those in ``possible`` can hold."""
+        return not self.guards or any(
+            all(_may_match(p, action) for p in g.actions) and (g.needs & defined) <= possible for g in self.guards
+        )
 
 
 @lru_cache(maxsize=65536)
 def _rule_text(rule: Rule) -> _RuleText:
     why = _explanation(rule)
-    return _RuleText(rule.clause, why, _action_patterns(rule.clause), _reads(rule.clause + "\n" + why))
+    return _RuleText(rule.clause, why, _guards(rule.clause), _reads(rule.clause + "\n" + why))
 
 
 def _requirement(rule: str, x: clingo.Symbol) -> Requirement | None:
@@ -540,14 +556,27 @@ class WorldModel:
         lines.append("#external init(F) : fluent(F). [free]")
         return "\n".join(lines) + "\n"
 
+    def _may_fire(self, action: tuple) -> list[_RuleText]:
+        """The rules that may fire on ``action``: a least fixpoint over the predicates they define."""
+        possible: set[tuple[str, int]] = set()
+        chosen: set[int] = set()
+        grew = True
+        while grew:
+            grew = False
+            for i, r in enumerate(self._rule_texts):
+                if i not in chosen and r.may_fire(action, self._defined, possible):
+                    chosen.add(i)
+                    possible |= r.reads.heads
+                    grew = True
+        return [r for i, r in enumerate(self._rule_texts) if i in chosen]
+
     def _program(self, action: str, state: tuple[str, ...]) -> _Program:
         g = self._programs.get(action)
         if g is not None and g.items_version == self._items_version:
             if g.fluents.issuperset(state) or not any(f not in g.fluents and g.sight.sees(self._term(f)) for f in state):
                 self._programs.move_to_end(action)
                 return g
-        term = self._term(action)
-        rules = [r for r in self._rule_texts if r.applies_to(term)]
+        rules = self._may_fire(self._term(action))
         reads = _Reads()
         for r in rules:
             reads |= r.reads
