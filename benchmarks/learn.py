@@ -1,0 +1,77 @@
+"""Benchmark: learn each world offline from five episodes, then judge the rules on fresh episodes.
+
+For each world: ``learn_world`` (exploration + alignment, timed end to end), then ``explore`` with
+another seed, then ``check`` of the learnt file and of the common-sense prior on those fresh
+transitions. Printed per world: learning seconds, failure-prediction accuracy overall and on
+deterministic transitions, the cover rate (of the deterministic transitions the prior mispredicts,
+the share the learnt rules predict right) and the rules that contradict a fresh transition.
+
+    python benchmarks/learn.py [--worlds all|NAME,PATH,...] [--episodes 5] [--seed 1] [--test-seed 99] [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from walle_asp.align import cover_rate  # noqa: E402
+from walle_asp.consistency import check  # noqa: E402
+from walle_asp.envs.mars.explore import explore  # noqa: E402
+from walle_asp.envs.mars.world import PRESETS  # noqa: E402
+from walle_asp.learning import default_prior, learn_world  # noqa: E402
+
+
+def measure(world: str, episodes: int, seed: int, test_seed: int, steps: int, test_steps: int) -> dict:
+    prior = default_prior()
+    start = time.perf_counter()
+    result = learn_world(world, episodes=episodes, seed=seed, steps=steps, prior=prior)
+    seconds = time.perf_counter() - start
+    fresh = explore(world, episodes=3, steps=test_steps, seed=test_seed)
+    learnt = check([result.ruleset], fresh, explain=False)
+    common = check([prior], fresh, explain=False)
+    rate, n = cover_rate(common, learnt, fresh)
+    return {
+        "world": world,
+        "learn_seconds": round(seconds, 2),
+        "train_transitions": len(result.buffer),
+        "test_transitions": len(fresh),
+        "accuracy": learnt.accuracy,
+        "accuracy_deterministic": learnt.accuracy_deterministic,
+        "prior_accuracy_deterministic": common.accuracy_deterministic,
+        "cover_rate": rate,
+        "prior_mispredicted": n,
+        "contradicting": [r.id for r in learnt.rules if r.contradicts],
+        "rules": sum(1 for r in result.ruleset.rules if r.kind != "aux"),
+    }
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--worlds", default="all")
+    p.add_argument("--episodes", type=int, default=5)
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--test-seed", type=int, default=99)
+    p.add_argument("--steps", type=int, default=1000, help="steps per learning episode (default 1000, learn's default)")
+    p.add_argument("--test-steps", type=int, default=400)
+    p.add_argument("--json", action="store_true")
+    a = p.parse_args(argv)
+    worlds = list(PRESETS) if a.worlds == "all" else a.worlds.split(",")
+    rows = [measure(w, a.episodes, a.seed, a.test_seed, a.steps, a.test_steps) for w in worlds]
+    if a.json:
+        print(json.dumps(rows, indent=2))
+        return 0
+    print("| world | learn s | train / test transitions | accuracy | deterministic | cover rate (n) | contradicting |")
+    print("|---|---:|---:|---:|---:|---:|---|")
+    for r in rows:
+        cover = "n/a" if r["cover_rate"] is None else f"{r['cover_rate']:.3f}"
+        print(f"| {Path(r['world']).stem} | {r['learn_seconds']:.1f} | {r['train_transitions']} / {r['test_transitions']} | {r['accuracy']:.4f} | {r['accuracy_deterministic']:.4f} | {cover} ({r['prior_mispredicted']}) | {', '.join(r['contradicting']) or '-'} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
