@@ -49,3 +49,42 @@ def test_kg_show_draws_a_rule_file(cli, tmp_path, write):
     code, out, err = cli("kg", "show", "--rules", rules, "--out", tmp_path / "kg.png")
     assert code == 0, err
     assert (tmp_path / "kg.png").exists() and "place(table) -consumes 2-> wood" in out
+
+
+def test_learn_stops_before_any_work_when_the_llm_endpoint_is_unreachable(cli, tmp_path):
+    out = tmp_path / "r.lp"
+    code, _, err = cli("learn", "--world", "default", "--episodes", "1", "--llm", "openai/alias", "--llm-api-base", "http://127.0.0.1:9/v1", "--out", out, "--no-progress")
+    assert code == 2 and "http://127.0.0.1:9/v1" in err
+    assert not out.exists()
+
+
+def test_learn_with_an_llm_prior_and_proposer(cli, tmp_path):
+    from walle_asp.llm import fake
+
+    def answer(messages):
+        text = messages[-1]["content"]
+        if "Action:" in text:
+            return "Yes, that will work."
+        if "A table needs 2 diamonds" in text:
+            return "fails(r_llm_table, T) :- occurs(T, place(table)), count(T, diamond, N), N < 2."
+        return "- A table needs 2 diamonds."
+
+    script = fake.script("learn-cli", [answer] * 2000)
+    rng = random.Random(5)
+    tr = tmp_path / "t.jsonl"
+    write_transitions(tr, [t for e in range(2) for t in episode(rng, e, 30)])
+    out = tmp_path / "llm.lp"
+    code, stdout, err = cli("learn", "--transitions", tr, "--llm", script.model, "--llm-prior", "--llm-cache", "off", "--out", out, "--json")
+    assert code == 0, err
+    report = json.loads(stdout)
+    first = report["iterations"][0]
+    assert first["prior_mispredicted_new"] == sum(1 for t in episode(random.Random(5), 0, 30) if not t.success)
+    assert first["llm_proposals"] >= 1 and first["llm_valid"] >= 1
+    ids = load_rules(out).ids()
+    assert "r_place_table_lacks_diamond_2" in ids or "r_llm_table" in ids
+    assert any("Action:" in r[-1]["content"] for r in script.requests)
+
+
+def test_llm_prior_needs_a_model(cli, tmp_path):
+    code, _, err = cli("learn", "--world", "default", "--llm-prior", "--out", tmp_path / "r.lp", "--no-progress")
+    assert code == 2 and "--llm-prior needs --llm MODEL" in err

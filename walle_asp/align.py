@@ -76,6 +76,9 @@ class AlignConfig:
     patience: int | None = None
     learn_effects: bool = True
     proposers: Sequence[tuple[str, Proposer]] = ()
+    prior_predictor: Callable[[Sequence[Transition]], dict[str, bool]] | None = None
+    """A prior that is not a rule file (an LLM asked whether each action succeeds): transition id ->
+    predicted success. It then defines the mispredictions the cover rate is measured on."""
 
 
 @dataclass
@@ -85,10 +88,12 @@ class AlignmentResult:
     buffer: list[Transition]
 
 
-def cover_rate(prior_report: CheckReport, model_report: CheckReport, transitions: Sequence[Transition]) -> tuple[float | None, int]:
-    """Of the deterministic transitions the prior mispredicts, the share the model predicts right."""
+def cover_rate(prior_report: CheckReport | set[str], model_report: CheckReport, transitions: Sequence[Transition]) -> tuple[float | None, int]:
+    """Of the deterministic transitions the prior mispredicts (a report, or the ids themselves),
+    the share the model predicts right."""
     deterministic = {t.id for t in transitions if not t.stochastic}
-    prior_wrong = set(prior_report.mispredicted) & deterministic
+    wrong = prior_report if isinstance(prior_report, set) else set(prior_report.mispredicted)
+    prior_wrong = wrong & deterministic
     if not prior_wrong:
         return None, 0
     still_wrong = prior_wrong & set(model_report.mispredicted)
@@ -131,6 +136,13 @@ class Aligner:
         self.buffer: list[Transition] = []
         self.model = RuleSet(header=self.header, rules=prior.rules)
         self.iterations: list[IterationLog] = []
+        self._prior_wrong: set[str] = set()
+
+    def _prior_mispredicted(self, batch: Sequence[Transition]) -> set[str]:
+        if self.config.prior_predictor is None:
+            return set(check([self.prior], batch, explain=False).mispredicted)
+        predicted = self.config.prior_predictor(batch)
+        return {t.id for t in batch if predicted.get(t.id, True) != t.success}
 
     def _ruleset(self, rules: Iterable[Rule]) -> RuleSet:
         return RuleSet(header=self.header, rules=tuple(sort_rules(rules)))
@@ -140,7 +152,7 @@ class Aligner:
         cfg = self.config
         batch = list(batch)
         # 2. the current model on the new batch, before learning from it
-        prior_new = check([self.prior], batch, explain=False) if batch else None
+        prior_new = self._prior_mispredicted(batch) if batch else None
         model_new = check([self.model], batch, explain=False) if batch else None
         cover_new, prior_wrong_new = cover_rate(prior_new, model_new, batch) if batch else (None, 0)
         self.buffer.extend(batch)
@@ -168,11 +180,10 @@ class Aligner:
             right = [t for t in buffer if t.id not in mispredicted][:40]
             for name, proposer in cfg.proposers:
                 extra = proposer(wrong, right, format_ruleset(survivor_set))
-                llm_counts["proposals"] += len(extra)
                 proposals.extend(extra)
-                stats = getattr(proposer, "last_stats", None)
-                if stats:
-                    llm_counts["tokens"] += stats.get("tokens", 0)
+                stats = getattr(proposer, "last_stats", None) or {"proposals": len(extra)}
+                llm_counts["proposals"] += stats.get("proposals", 0)
+                llm_counts["tokens"] += stats.get("tokens", 0)
         proposals = _dedupe(proposals)
 
         # 6. gate, check, select
@@ -216,7 +227,8 @@ class Aligner:
             survivors = [r for r in survivors if r.id not in wrong]
             final_report = check([self._ruleset(rules)], buffer, explain=False)
         self.model = self._ruleset(_with_stats(rules, final_report, covers))
-        cover_buffer, _ = cover_rate(prior_report, final_report, buffer)
+        self._prior_wrong |= prior_new or set()
+        cover_buffer, _ = cover_rate(self._prior_wrong if cfg.prior_predictor else prior_report, final_report, buffer)
         entry = IterationLog(
             iteration=len(self.iterations) + 1,
             new_transitions=len(batch),

@@ -25,19 +25,34 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--llm", default=None, help="also propose rules with this litellm model (e.g. openai/gpt-4o-mini)")
     p.add_argument("--llm-api-base", default=None, help="OpenAI-compatible endpoint for --llm")
     p.add_argument("--llm-cache", default="readwrite", choices=["readwrite", "replay", "off"])
+    p.add_argument("--llm-prior", action="store_true", help="with --llm: the prior is the model asked whether each action succeeds (from the text observation), and learning starts from no rules")
     p.add_argument("--out", required=True, metavar="RULES.lp", help="the learnt rule file; .kg.lp, .graphml and .report.json beside it")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
     p.add_argument("--no-progress", action="store_true")
 
 
-def _llm_proposers(args):
+def _llm(args):
+    """The proposers and the prior predictor the LLM options ask for (the client's preflight runs
+    here, before any work: a missing key or an unreachable endpoint stops the run at once)."""
     if not args.llm:
-        return ()
+        if args.llm_prior:
+            from ..errors import BadInputError
+
+            raise BadInputError("--llm-prior needs --llm MODEL")
+        return (), None
     from ..llm.config import LLMConfig
     from ..llm.learner_bridge import llm_proposer
 
     config = LLMConfig(model=args.llm, api_base=args.llm_api_base, cache_mode=args.llm_cache)
-    return (("llm", llm_proposer(config)),)
+    proposer = llm_proposer(config)
+    predictor = None
+    if args.llm_prior:
+        from ..llm.prior import predict_outcomes
+
+        def predictor(batch):
+            return {p.transition: p.success for p in predict_outcomes(batch, config, client=proposer.client)}
+
+    return (("llm", proposer),), predictor
 
 
 def run(args: argparse.Namespace) -> int:
@@ -49,13 +64,19 @@ def run(args: argparse.Namespace) -> int:
     from ..learning import learn_transitions, learn_world, write_outputs
     from ..rulefile import load_rules
 
+    from ..records import RuleFileHeader, RuleSet
+
+    proposers, predictor = _llm(args)
     prior = load_rules(args.prior) if args.prior else None
+    if predictor is not None:
+        prior = RuleSet(header=RuleFileHeader(title="no rules: the prior is an LLM"))
     config = AlignConfig(
         budget=args.budget,
         min_precision=args.min_precision,
         bias=ModeBias.from_file(args.modes) if args.modes else ModeBias(),
         patience=args.patience,
-        proposers=_llm_proposers(args),
+        proposers=proposers,
+        prior_predictor=predictor,
     )
     episodes = args.episodes if args.iterations is None else min(args.episodes, args.iterations)
     console = Console(stderr=True)
