@@ -12,12 +12,14 @@ from walle_asp.envs.mars.world import load_world
 from walle_asp.records import read_transitions
 from walle_asp.rulefile import format_ruleset, gate_text
 
-STEPS = 160
+STEPS = 400
+EPISODES = 3
+"""The issue's figure: three episodes of 400 primitive steps."""
 
 
-@pytest.fixture(scope="module")
-def generated():
-    world, _ = new_world(11, "terrain,survival,task")
+@pytest.fixture(scope="module", params=[(11, "terrain,survival,task"), (12, "task"), (13, "survival,task")], ids=lambda p: f"s{p[0]}-{p[1]}")
+def generated(request):
+    world, _ = new_world(*request.param)
     return world
 
 
@@ -26,24 +28,26 @@ def _check(world, transitions):
     return check([rules], transitions)
 
 
-@pytest.mark.parametrize("name", ["default", "survival_task", "terrain_survival_task"])
-def test_ground_truth_predicts_every_deterministic_transition(name):
-    transitions = explore(name, episodes=1, steps=STEPS, seed=4)
-    report = _check(load_world(name), transitions)
-    assert report.transitions == len(transitions) > 20
+def _assert_explored_and_predicted(world, transitions):
+    report = _check(world, transitions)
+    assert report.transitions == len(transitions) >= 30
     assert report.accuracy_deterministic == 1.0, report.mispredicted
+    assert report.accuracy >= 0.97, report.mispredicted
     stochastic = {t.id for t in transitions if t.stochastic}
     assert set(report.mispredicted) <= stochastic
-    kinds = {t.action.split("(")[0] for t in transitions}
-    assert {"collect", "place", "make", "go_to"} <= kinds
+    outcomes = {(t.action.split("(")[0], t.success) for t in transitions}
+    for kind in ("collect", "place", "make"):
+        assert {(kind, True), (kind, False)} <= outcomes, (kind, sorted(outcomes))
+
+
+@pytest.mark.parametrize("name", ["default", "survival_task", "terrain_survival_task"])
+def test_ground_truth_predicts_every_deterministic_transition(name):
+    world = load_world(name)
+    _assert_explored_and_predicted(world, explore(name, episodes=EPISODES, steps=STEPS, seed=4))
 
 
 def test_ground_truth_predicts_a_generated_world(generated):
-    transitions = explore(generated, episodes=1, steps=STEPS, seed=4)
-    report = _check(generated, transitions)
-    assert report.accuracy_deterministic == 1.0, report.mispredicted
-    outcomes = {(t.action.split("(")[0], t.success) for t in transitions}
-    assert {("collect", True), ("collect", False), ("place", False), ("make", False)} <= outcomes
+    _assert_explored_and_predicted(generated, explore(generated, episodes=EPISODES, steps=STEPS, seed=4))
 
 
 def test_the_same_arguments_give_the_same_bytes(cli, tmp_path):

@@ -22,14 +22,20 @@ arguments give the same transitions: every draw comes from the seed, never from 
 from __future__ import annotations
 
 import logging
+import math
 import random
 from collections import Counter
+from dataclasses import dataclass
 
+import numpy as np
+
+from walle_asp.errors import EnvError
 from walle_asp.records import Transition
 
+from . import recipes
 from .engine import DIRECTIONS
 from .env import MarsEnv
-from .scene import Beliefs, Scene
+from .scene import MOVE_ORDER, Beliefs, Scene
 from .skills import CREATURES, Skills
 from .state import NIGHT_BELOW, facing_of
 from .world import MAKEABLE, MATERIALS, PLACEABLE, World, load_world
@@ -37,10 +43,40 @@ from .world import MAKEABLE, MATERIALS, PLACEABLE, World, load_world
 log = logging.getLogger(__name__)
 
 WANDER_STEPS = 6
+FRONTIER_POOL = 60
+HEADING = 1.0
+"""Exploring, a frontier cell one step farther along the heading is worth this many steps."""
+ORES = ("coal", "iron", "diamond", "lava")
 PURSUE = 0.65
 """The share of choices that pursue the current goal (the rest probe or survive)."""
+CAMPAIGN_PURSUE = 0.9
+"""The same share while the run has not yet seen a make (or a place) succeed."""
 GOAL_PATIENCE = 40
-"""Choices spent on one goal before another is drawn."""
+"""Choices spent on one drawn goal before another is drawn (campaign goals are kept)."""
+RECONSIDER = 10
+SWITCH = 0.6
+"""Every RECONSIDER choices a campaign goal gives way to one estimated this much cheaper."""
+MAX_DEPTH = 6
+DAY = 300
+"""Crafter's day length in steps (daylight as the engine computes it)."""
+LOW = 4
+WEAK = 4
+"""At or below this health the explorer steps away from threats rather than fight them."""
+DUSK = 30
+DUSK_DRINK = 7
+DUSK_FOOD = 6
+"""Drink and food are topped up when at or below LOW, and in the DUSK steps before night up to
+these (a night in a shelter costs about five of each)."""
+PREPARE = 60
+NIGHT_STONES = 4
+"""In the PREPARE steps before night the explorer stocks the stones a shelter walls up with."""
+PLACE_MOVES = 4
+ANCHOR_TRIES = 2
+"""Tries at placing a station beside the ones standing before it is placed anywhere."""
+COLLECT_STEPS = 3.0
+KNOWN_STEPS = 15.0
+UNSEEN_STEPS = 40.0
+"""Estimated steps of a collect, and to first reach a material seen but out of reach, or unseen."""
 FRONTIER_STEPS = 8
 CHASE = 6
 """Creatures farther than this many moves are not chased: they move while the player walks."""
@@ -80,17 +116,18 @@ class Explorer:
         self.skills = Skills(self.env, self.scene, run_seed=seed)
         self.seen: Counter = Counter()
         self.transitions: list[Transition] = []
+        self.can_exist = _can_exist(world)
+        self.habitats = _habitats(world)
+        # darkness spawns zombies: when they can hurt, the night is waited out in a shelter
+        zombie = world.npc_objects.get("zombie")
+        self.night_danger = zombie is not None and (
+            (zombie.attackable and zombie.closable_health_damage_func < 0 and (zombie.closable or zombie.can_walk))
+            or (zombie.arrowable and zombie.arrow_damage_func < 0))
 
     def run(self, episodes: int) -> list[Transition]:
         for episode in range(episodes):
             self.run_episode(episode)
         return self.transitions
-
-    def run_episode(self, episode: int) -> list[Transition]:
-        """Run episode number ``episode`` alone and return its transitions (also kept in order)."""
-        start = len(self.transitions)
-        self._episode(episode)
-        return self.transitions[start:]
 
     # ------------------------------------------------------------------ one episode
 
@@ -104,6 +141,10 @@ class Explorer:
         self.cooling: dict[str, int] = {}
         self.goal: tuple | None = None
         self.goal_age = 0
+        self.anchor_failures: dict[str, int] = {}
+        self.heading = self.rng.choice(sorted(DIRECTIONS.values()))
+        self.lost_sites = 0
+        self._dist_key = None
         idle = 0
         while not self.env.done and self.left() > RESERVE:
             used = self.used
@@ -117,14 +158,29 @@ class Explorer:
 
     def _act(self) -> None:
         action = self._choose()
-        if action == EXPLORE:
+        if isinstance(action, Walk):
+            self._walk(action.moves)
+            if self.env.done:
+                return
+            action = action.then
+        if isinstance(action, Seek):
+            self._explore_frontier(action.material)
+        elif action == EXPLORE:
             self._explore_frontier()
         elif action == EVADE:
             self._evade()
         elif action is None or not self._affordable(action):
             self._wander()
         else:
-            result = self.skills.run(action, max_steps=self.left() - 1)
+            try:
+                result = self.skills.run(action, max_steps=self.left() - 1)
+            except EnvError:
+                if not self.env.done:
+                    raise
+                # a skill that stepped on after the episode ended (skills._unwall): no record
+                log.warning("%s: the episode ended inside %s", self.world.name, action)
+                self.used = self.steps
+                return
             self.used += result.steps
             t = result.transition
             if action == "shelter" and not t.success:
@@ -161,13 +217,29 @@ class Explorer:
             if self.scene.pos == start:
                 break
 
-    def _explore_frontier(self) -> None:
-        """Walk (unrecorded) toward one of the nearest cells at the edge of the seen map."""
-        frontier = self.scene.frontier()
+    def _walk(self, moves: tuple[str, ...]) -> None:
+        """Unrecorded moves, stopped by a move that is not safe or by the budget."""
+        for direction in moves:
+            if self.env.done or self.left() <= RESERVE + 1 or not self._safe_move(direction):
+                return
+            self.skills.primitive(f"move_{direction}")
+            self.used += 1
+
+    def _explore_frontier(self, seek: str | None = None) -> None:
+        """Walk (unrecorded) toward a cell at the edge of the seen map: when seeking a material,
+        one near what it lies next to (if any such is seen), else one along the episode's heading
+        (turned when nothing lies ahead), so that the walk uncovers new ground."""
+        frontier = self.scene.frontier()[:FRONTIER_POOL]
         if not frontier:
             self._wander()
             return
-        cell = self.rng.choice(frontier[:3])
+        around = self.habitats.get(seek, frozenset()) if seek else frozenset()
+        spots = np.argwhere(self.scene.seen & np.isin(self.scene.material, self._ids(sorted(around)))) if around else ()
+        if len(spots):
+            ranked = sorted(frontier, key=lambda c: (int(np.abs(spots - np.array(c)).sum(axis=1).min()), c))
+        else:
+            ranked = self._ahead(frontier)
+        cell = self.rng.choice(ranked[:3])
         for direction in (self.scene.path_to(cell) or ())[:FRONTIER_STEPS]:
             if self.env.done or self.left() <= RESERVE or not self._safe_move(direction):
                 break
@@ -176,6 +248,18 @@ class Explorer:
             self.used += 1
             if self.scene.pos == start:
                 break
+
+    def _ahead(self, frontier: list[tuple[int, int]]) -> list[tuple[int, int]]:
+        """Frontier cells ranked by how far they lie along the heading, for their distance."""
+        px, py = self.scene.pos
+        dist = self._distances()
+        for _ in range(4):
+            hx, hy = self.heading
+            ahead = [c for c in frontier if (c[0] - px) * hx + (c[1] - py) * hy > 0]
+            if ahead:
+                return sorted(ahead, key=lambda c: (int(dist[c]) - HEADING * ((c[0] - px) * hx + (c[1] - py) * hy), c))
+            self.heading = (-hy, hx) if self.rng.random() < 0.5 else (hy, -hx)
+        return frontier
 
     def _safe_move(self, direction: str) -> bool:
         """The cell that way is on the map, free of creatures, and not of a material to avoid."""
@@ -200,44 +284,81 @@ class Explorer:
 
     # ------------------------------------------------------------------ choosing
 
-    def _choose(self) -> str | None:
+    def _choose(self) -> str | Walk | None:
         urgent = self._survival()
         if urgent is not None:
             return urgent
-        if self.rng.random() < PURSUE:
+        if self.rng.random() < (PURSUE if self._campaign() is None else CAMPAIGN_PURSUE):
             action = self._pursue()
-            if action == EXPLORE and self.rng.random() < 0.5:
-                return EXPLORE
-            if action is not None and action != EXPLORE:
+            if _exploring(action):
+                if self._campaign() is not None or self.rng.random() < 0.5:
+                    return action
+            elif action is not None:
                 return action
         return self._probe()
 
     def _survival(self) -> str | None:
         inv = self.env.player.inventory
-        if self.env.engine.daylight < NIGHT_BELOW and self.shelter_failed_at != self.env.engine.step_count // 50:
+        night = self.env.engine.daylight < NIGHT_BELOW
+        if night and self.night_danger and self.shelter_failed_at != self.env.engine.step_count // 50:
             return "shelter"
         reachable = self._reachable()
-        for kind in self._threats_close():
+        threats = self._threats_close()
+        if threats and inv["health"] <= WEAK and self._evade_direction():
+            return EVADE
+        for kind in threats:
             spec = self.world.npc_objects[kind]
-            if spec.eatable and spec.eat_health_damage_func < 0 and not spec.arrowable and self._evade_direction():
-                return EVADE  # killing it would hurt too, and it does not shoot
+            hurts = spec.eatable and spec.eat_health_damage_func < 0
+            chases = spec.closable and spec.can_walk
+            if hurts and not chases and self._evade_direction():
+                return EVADE  # killing it would hurt too, and it can be left behind
             if kind in reachable:
                 return f"attack({kind})"
         sword = self._sword_now()
         if sword is not None:
             return f"make({sword})"
-        if inv["drink"] <= 4:
+        to_night = self._steps_to_night(PREPARE) if self.night_danger else PREPARE + 1
+        dusk = 0 < to_night <= DUSK
+        if inv["drink"] <= (DUSK_DRINK if dusk else LOW):
             for material in self._drink_sources():
                 if material in reachable:
                     return f"drink({material})" if material in self.world.drink else f"collect({material})"
-        if inv["food"] <= 4:
+            if inv["drink"] <= LOW and self._drink_sources() and not set(self._drink_sources()) & self.scene.known:
+                return Seek(self._drink_sources()[0])  # nothing that gives drink seen yet
+        if inv["food"] <= (DUSK_FOOD if dusk else LOW):
             for target in self._food_sources():
                 aim = "ripe_plant" if target == "plant" else target
                 if aim in reachable:
                     return f"eat({target})"
         if inv["energy"] <= 3 and not (set(self.scene.visible.values()) & {"zombie", "skeleton"}):
             return "sleep"
+        if 0 < to_night <= PREPARE:
+            return self._stones_for_the_night(to_night)
         return None
+
+    def _stones_for_the_night(self, to_night: int) -> str | None:
+        """A step toward the stones a shelter walls itself in with, when they can be had in time."""
+        rule = self.world.place.get("stone")
+        if rule is None or len(rule.uses) != 1:
+            return None
+        (item, each), = rule.uses.items()
+        want = min(NIGHT_STONES * each, self.world.max_of(item))
+        if self._have(item) >= want:
+            return None
+        best = recipes.item_cost(self.world, item, want - self._have(item), self._collect_cost, self._inventory(), self._standing())
+        if best is None or best[0] > to_night:
+            return None
+        action = self._acquire(item, want, depth=0)
+        return None if _exploring(action) else action
+
+    def _steps_to_night(self, horizon: int) -> int:
+        """Steps until daylight falls below NIGHT_BELOW (0 at night; horizon + 1 if not that soon)."""
+        now = self.env.engine.step_count
+        for ahead in range(horizon + 1):
+            progress = ((now + ahead) / DAY) % 1 + 0.3
+            if 1 - abs(math.cos(math.pi * progress)) ** 3 < NIGHT_BELOW:
+                return ahead
+        return horizon + 1
 
     def _sword_now(self) -> str | None:
         """A sword better than the best held that can be made right here, right now."""
@@ -340,100 +461,338 @@ class Explorer:
 
     # ------------------------------------------------------------------ goals through the tech tree
 
-    def _pursue(self) -> str | None:
+    def _pursue(self) -> str | Walk | None:
+        """The next step toward the current goal: the run's campaign first, then drawn goals."""
         for _ in range(4):
-            if self.goal is None or self.goal_age > GOAL_PATIENCE or self._reached(self.goal):
+            if self.goal is None or self._stale(self.goal):
                 self.goal = self._new_goal()
                 self.goal_age = 0
             if self.goal is None:
                 return None
             self.goal_age += 1
-            action = self._next(self.goal, depth=0, visiting=frozenset())
+            action = self._advance(self.goal, depth=0)
             if action is not None:
                 return action
             self.goal = None
         return None
 
+    def _campaign(self) -> str | None:
+        """The kind of goal the run has not yet seen succeed: make first, then place."""
+        for kind in ("make", "place"):
+            if not any(ok and a.startswith(f"{kind}(") for (a, ok) in self.seen):
+                return kind
+        return None
+
+    def _stale(self, goal: tuple) -> bool:
+        if self._reached(goal):
+            return True
+        if self._campaign() is None:
+            return self.goal_age > GOAL_PATIENCE
+        if goal[0] != self._campaign():
+            return True
+        if self.goal_age % RECONSIDER:
+            return False
+        now = recipes.estimate(self.world, goal, self._collect_cost, self._inventory(), self._standing())
+        best = self._cheapest(goal[0])
+        return now is None or (best is not None and best.goal != goal and best.cost < SWITCH * now.cost)
+
     def _reached(self, goal: tuple) -> bool:
         if goal[0] == "item":
             return self._have(goal[1]) >= goal[2]
-        return bool(self.transitions) and self.transitions[-1].action == f"{goal[0]}({goal[1]})" and self.transitions[-1].success
+        last = self.transitions[-1] if self.transitions else None
+        return last is not None and last.action == f"{goal[0]}({goal[1]})" and last.success
 
     def _new_goal(self) -> tuple | None:
+        campaign = self._campaign()
+        if campaign is not None:
+            best = self._cheapest(campaign)
+            if best is not None:
+                return best.goal
         goals = [("make", t) for t in self.world.make] + [("place", p) for p in self.world.place]
         goals += [("item", i, 1) for i in sorted({i for r in self.world.collect.values() for i in r.receive if i != "drink"})]
-        made = sum(n for (a, ok), n in self.seen.items() if ok and a.startswith("make("))
         weights = []
         for goal in goals:
             done = self.seen[(f"{goal[0]}({goal[1]})", True)] if goal[0] != "item" else 0
-            weights.append((3.0 if goal[0] == "make" and not made else 1.0) / (1 + done))
+            weights.append(1.0 / (1 + done))
         return self.rng.choices(goals, weights=weights)[0] if goals else None
+
+    def _cheapest(self, kind: str) -> recipes.Estimate | None:
+        return recipes.cheapest(self.world, kind, self._collect_cost, self._inventory(), self._standing())
 
     def _have(self, item: str) -> int:
         return self.env.player.inventory.get(item, 0)
 
-    def _next(self, goal: tuple, depth: int, visiting: frozenset) -> str | None:
-        if depth > 6 or goal in visiting:
-            return None
-        visiting = visiting | {goal}
-        kind = goal[0]
-        if kind == "item":
-            return self._next_item(goal[1], goal[2], depth, visiting)
-        if kind == "make":
-            return self._next_make(goal[1], depth, visiting)
-        return self._next_place(goal[1], depth, visiting)
+    def _inventory(self) -> dict[str, int]:
+        return dict(self.env.player.inventory)
 
-    def _next_item(self, item: str, amount: int, depth: int, visiting: frozenset) -> str | None:
+    def _advance(self, goal: tuple, depth: int) -> str | Walk | None:
+        """The next action toward ``goal``: stock every item it needs (its stations' too), then
+        place the stations side by side, then act; EXPLORE when what it needs is not in reach;
+        None when it cannot be reached from here."""
+        if depth > MAX_DEPTH:
+            return None
+        kind, name = goal[0], goal[1]
+        if kind == "item":
+            return self._acquire(goal[1], goal[2], depth)
+        if kind == "place":
+            demand, missing = recipes.demand_of(self.world, goal)
+        else:
+            standing = self._standing(self.world.make[name].nearby)
+            demand, missing = recipes.demand_of(self.world, goal, standing)
+        need = {i: min(n, self.world.max_of(i)) for i, n in demand.items() if self._have(i) < min(n, self.world.max_of(i))}
+        if need:
+            return self._gather(need, depth)
+        if kind == "place":
+            return self._place(name, anchors=())
+        rule = self.world.make[name]
+        if missing:
+            station = missing[0]
+            short = {i: n for i, n in self.world.place[station].uses.items() if self._have(i) < n}
+            if short:
+                return self._gather(short, depth)
+            return self._place(station, anchors=tuple(s for s in rule.nearby if s not in missing))
+        near = set(self.env.engine.world.nearby(self.env.player.pos, 1)[0])
+        if all(s in near for s in rule.nearby) and 0 not in self.scene.pos:
+            return f"make({name})"
+        site = self._site(rule.nearby)
+        if site is None:
+            self.lost_sites += 1
+            return None
+        return Walk(self.scene.path_to(site) or (), f"make({name})")
+
+    def _gather(self, need: dict[str, int], depth: int) -> str | Walk | None:
+        """A step toward holding ``need``: the first item whose source is in reach, else a tool
+        that collecting needs, else EXPLORE; None if some item cannot be had at all."""
+        steps = []
+        for item in sorted(need):
+            step = self._acquire(item, need[item], depth)
+            if step is None:
+                return None
+            steps.append(step)
+        for step in steps:
+            if isinstance(step, str) and step.startswith(("collect(", "drink(")):
+                return step
+        for step in steps:
+            if not _exploring(step):
+                return step
+        return steps[0] if steps else EXPLORE
+
+    def _acquire(self, item: str, amount: int, depth: int) -> str | Walk | None:
         if self._have(item) >= amount:
             return None
-        reachable = self._reachable()
-        providers = [m for m, r in self.world.collect.items() if item in r.receive]
-        providers.sort(key=lambda m: (m not in reachable, isinstance(self.world.collect[m].receive[item], int) is False, m))
-        for material in providers:
-            rule = self.world.collect[material]
-            missing = [(i, n) for i, n in rule.require.items() if self._have(i) < n]
-            if missing:
-                sub = self._next(("item", missing[0][0], missing[0][1]), depth + 1, visiting)
-                if sub is not None:
-                    return sub
-                continue
-            if material in reachable:
-                return f"drink({material})" if material in self.world.drink else f"collect({material})"
-        for tool, rule in self.world.make.items():
-            if tool == item:
-                return self._next_make(tool, depth + 1, visiting)
-        ready = [m for m in providers if all(self._have(i) >= n for i, n in self.world.collect[m].require.items())]
-        return EXPLORE if ready else None
+        best = recipes.item_cost(self.world, item, amount - self._have(item), self._collect_cost, self._inventory(), self._standing())
+        if best is None:
+            return None
+        _, _, source = best
+        if source is None:
+            return self._advance(("make", item), depth + 1)
+        for needed, count in source.requires:
+            if self._have(needed) < count:
+                if needed in self.world.make:
+                    return self._advance(("make", needed), depth + 1)
+                return self._acquire(needed, count, depth + 1)
+        material = source.material
+        if material in self._reachable():
+            return f"drink({material})" if material in self.world.drink else f"collect({material})"
+        return Seek(material)
 
-    def _next_make(self, tool: str, depth: int, visiting: frozenset) -> str | None:
-        rule = self.world.make[tool]
-        for item, amount in rule.uses.items():
-            if self._have(item) < amount:
-                return self._next(("item", item, amount), depth + 1, visiting)
-        near = set(self.env.engine.world.nearby(self.env.player.pos, 1)[0])
-        missing = [s for s in rule.nearby if s not in near]
-        if not missing:
-            return f"make({tool})"
-        station = missing[0]
-        others = [s for s in rule.nearby if s != station and s in near]
-        if station in self._reachable() and not others:
-            return f"go_to({station})"
-        if station in self.world.place:
-            return self._next_place(station, depth + 1, visiting)
-        return None
-
-    def _next_place(self, thing: str, depth: int, visiting: frozenset) -> str | None:
+    def _place(self, thing: str, anchors: tuple[str, ...]) -> str | Walk | None:
+        """Place ``thing`` in front of a spot a few moves away from which every ``anchors`` station
+        stands within the 3x3 square; walk to one of the anchors (or where the rule allows) first
+        when no such spot is close."""
         rule = self.world.place[thing]
-        for item, amount in rule.uses.items():
-            if self._have(item) < amount:
-                return self._next(("item", item, amount), depth + 1, visiting)
-        if facing_of(self.env) in rule.where:
-            return f"place({thing})"
+        if self.anchor_failures.get(thing, 0) >= ANCHOR_TRIES:
+            anchors = ()
+        moves = self._placement(rule.where, anchors)
+        if moves is not None:
+            return Walk(moves, f"place({thing})")
         reachable = self._reachable()
+        if anchors:
+            self.anchor_failures[thing] = self.anchor_failures.get(thing, 0) + 1
+            if anchors[0] in reachable:
+                return f"go_to({anchors[0]})"
+            return None
         for material in rule.where:
-            if material in reachable:
+            if material in reachable and material != facing_of(self.env):
                 return f"go_to({material})"
         return EXPLORE
+
+    # ------------------------------------------------------------------ the map for goals
+
+    def _ids(self, names) -> list[int]:
+        ids = self.env.engine.world._mat_ids
+        return [ids[n] for n in names if n in ids]
+
+    def _standing(self, needed=None) -> frozenset[str]:
+        """The stations (of ``needed``, else all) that can be used together where they stand: all
+        of them when some reachable spot has each within its 3x3 square, else the nearest one."""
+        needed = tuple(needed) if needed is not None else tuple(s for s in ("table", "furnace") if s in self.world.place)
+        present = [s for s in needed if s in self.scene.known]
+        if not present:
+            return frozenset()
+        if self._site(present) is not None:
+            return frozenset(present)
+        dist = self._distances()
+        best = None
+        for station in present:
+            near = _dilate(self.scene.seen & np.isin(self.scene.material, self._ids([station])), 1) & (dist >= 0)
+            if near.any():
+                d = int(dist[near].min())
+                if best is None or d < best[0]:
+                    best = (d, station)
+        return frozenset([best[1]]) if best else frozenset()
+
+    def _site(self, stations) -> tuple[int, int] | None:
+        """The nearest reachable cell with every station in ``stations`` in its 3x3 square
+        (never on map row or column 0, where every make fails)."""
+        dist = self._distances()
+        mask = dist >= 0
+        mask[0, :] = mask[:, 0] = False
+        for station in stations:
+            mask &= _dilate(self.scene.seen & np.isin(self.scene.material, self._ids([station])), 1)
+        if not mask.any():
+            return None
+        cells = np.argwhere(mask)
+        values = dist[mask]
+        i = int(np.argmin(values))
+        return int(cells[i][0]), int(cells[i][1])
+
+    def _placement(self, where, anchors) -> tuple[str, ...] | None:
+        """The fewest moves (at most :data:`PLACE_MOVES`) after which the player faces a free
+        cell of a ``where`` material, standing with every ``anchors`` station in its 3x3 square."""
+        scene = self.scene
+        enter, turn = scene.enterable(), scene.turnable()
+        allowed = np.isin(scene.material, self._ids(where)) & scene.seen
+        for cell in scene.objects:
+            allowed[cell] = False
+        stand = np.ones(scene.area, bool)
+        stand[0, :] = stand[:, 0] = False
+        for station in anchors:
+            stand &= _dilate(scene.seen & np.isin(scene.material, self._ids([station])), 1)
+        start = (scene.pos, scene.facing)
+        frontier = [(start, ())]
+        visited = {start}
+        for depth in range(PLACE_MOVES + 1):
+            following = []
+            for (pos, facing), moves in frontier:
+                front = (pos[0] + facing[0], pos[1] + facing[1])
+                if scene.inside(front) and allowed[front] and stand[pos]:
+                    return moves
+                if depth == PLACE_MOVES:
+                    continue
+                for name in MOVE_ORDER:
+                    dx, dy = DIRECTIONS[name]
+                    cell = (pos[0] + dx, pos[1] + dy)
+                    if not scene.inside(cell) or cell in scene.objects:
+                        continue
+                    if enter[cell]:
+                        state = (cell, (dx, dy))
+                    elif turn[cell]:
+                        state = (pos, (dx, dy))
+                    else:
+                        continue
+                    if state not in visited:
+                        visited.add(state)
+                        following.append((state, moves + (name,)))
+            frontier = following
+        return None
+
+    def _distances(self) -> np.ndarray:
+        key = (self.env.step_count, self.scene.pos)
+        if self._dist_key != key:
+            self._dist_key, self._dist = key, self.scene.distances()
+            self._costs = {}
+        return self._dist
+
+    def _collect_cost(self, material: str) -> tuple[float, float] | None:
+        """Steps to first reach ``material`` from here and steps per collect, from the map memory."""
+        dist = self._distances()
+        if material in self._costs:
+            return self._costs[material]
+        if material not in self.world.collect:
+            cost = None
+        else:
+            cells = self.scene.seen & np.isin(self.scene.material, self._ids([material]))
+            beside = _dilate4(cells) & (dist >= 0)
+            if beside.any():
+                cost = (float(dist[beside].min()) + 1.0, COLLECT_STEPS)
+            elif material in self.scene.known:
+                cost = (KNOWN_STEPS, COLLECT_STEPS)
+            elif material in self.can_exist:
+                cost = (UNSEEN_STEPS, COLLECT_STEPS + 1)
+            else:
+                cost = None
+        self._costs[material] = cost
+        return cost
+
+
+def _exploring(action) -> bool:
+    return action == EXPLORE or isinstance(action, Seek)
+
+
+def _habitats(world: World) -> dict[str, frozenset[str]]:
+    """Per material, what worldgen lays around it (its terrain neighbour; the mountain's stone
+    for ores), or the material that collecting turns into it; never the ground of the spawn or
+    of the grassland, which is everywhere."""
+    rename = lambda m: world.name2name.get(m, m)  # noqa: E731
+    common = {rename(world.terrain_neighbour.get("player", "grass")), rename(world.terrain_neighbour.get("tree", "grass"))}
+    out: dict[str, set[str]] = {}
+    for key, neighbour in world.terrain_neighbour.items():
+        if key == "player":
+            continue
+        around = {rename(neighbour)} | ({"stone"} if key in ORES else set())
+        out.setdefault(rename(key), set()).update(around - common - {rename(key)})
+    for source, rule in world.collect.items():
+        if rule.leaves.material != source and rule.leaves.material not in out:
+            out.setdefault(rule.leaves.material, set()).add(source)
+    return {m: frozenset(v) for m, v in out.items() if v}
+
+
+def _can_exist(world: World) -> frozenset[str]:
+    """Materials a map can hold: what worldgen places and what collecting leaves behind."""
+    names = {"water", "grass", "stone", "path", "sand", "tree", "lava", "coal", "iron", "diamond"}
+    names |= {world.name2name.get(m, m) for m in world.terrain_neighbour.values()}
+    names |= {r.leaves.material for r in world.collect.values()}
+    return frozenset(names)
+
+
+@dataclass(frozen=True)
+class Seek:
+    """Explore the edge of the seen map nearest to where ``material`` is likely to lie."""
+
+    material: str
+
+
+@dataclass(frozen=True)
+class Walk:
+    """Unrecorded moves (to face the right cell, or to stand by the stations), then ``then``."""
+
+    moves: tuple[str, ...]
+    then: str
+
+
+def _dilate(mask: np.ndarray, radius: int) -> np.ndarray:
+    """Cells within Chebyshev distance ``radius`` of a cell of ``mask``."""
+    out = mask.copy()
+    for _ in range(radius):
+        grown = out.copy()
+        grown[1:, :] |= out[:-1, :]
+        grown[:-1, :] |= out[1:, :]
+        out = grown.copy()
+        grown[:, 1:] |= out[:, :-1]
+        grown[:, :-1] |= out[:, 1:]
+        out = grown
+    return out
+
+
+def _dilate4(mask: np.ndarray) -> np.ndarray:
+    """Cells next to (4-neighbour) a cell of ``mask``."""
+    out = np.zeros_like(mask)
+    out[1:, :] |= mask[:-1, :]
+    out[:-1, :] |= mask[1:, :]
+    out[:, 1:] |= mask[:, :-1]
+    out[:, :-1] |= mask[:, 1:]
+    return out
 
 
 def _target_of(action: str) -> str | None:

@@ -36,11 +36,24 @@ from pydantic import BaseModel, ConfigDict
 from walle_asp.errors import BadInputError, WorldError
 from walle_asp.records import atomic_write_text
 
+from . import recipes
 from .world import CREATURES, MAKEABLE, NEIGHBOUR_KEYS, TERRAIN, World, parse_world
 
 CHANGES = ("terrain", "survival", "task")
 MAX_ATTEMPTS = 200_000
 BUDGET_ITEMS = ("wood", "stone", "coal", "iron", "diamond")
+SAMPLE_AREA = (64, 64)
+SAMPLE_SPAWN = (32, 32)
+EFFORT = 300
+"""Estimated steps within which a generated world's cheapest make and cheapest place must be
+done (an episode of 400 steps has about 160 of daylight before its night and 140 after)."""
+DETOUR = 1.5
+COLLECT_STEPS = 3.0
+LONE_STEPS = 10.0
+CLUSTER_RADIUS = 4
+CLUSTER_CELLS = 4
+"""A collect costs COLLECT_STEPS where CLUSTER_CELLS cells of the material lie within
+CLUSTER_RADIUS of the nearest one, else LONE_STEPS (each found on its own)."""
 TIERS = {"wood": ("wood_pickaxe", "wood_sword"), "stone": ("stone_pickaxe", "stone_sword"), "iron": ("iron_pickaxe", "iron_sword")}
 
 
@@ -283,13 +296,71 @@ def sample_counts(world: World, seed: int = 0) -> dict[str, int]:
     """How many cells of each material a sample map of ``world`` has (the layout of ``seed``)."""
     from .engine import LAYOUT_CLASSES, _class_material, _layout
 
-    classes, _, _ = _layout(seed, (64, 64), (32, 32))
+    classes, _, _ = _layout(seed, SAMPLE_AREA, SAMPLE_SPAWN)
     counts: dict[str, int] = {}
     for index, name in enumerate(LAYOUT_CLASSES):
         material = _class_material(name, world)
         material = world.name2name.get(material, material)
         counts[material] = counts.get(material, 0) + int(np.sum(classes == index))
     return counts
+
+
+def sample_masks(world: World, seed: int = 0) -> dict[str, np.ndarray]:
+    """Where each material lies on a sample map of ``world`` (the layout of ``seed``)."""
+    from .engine import LAYOUT_CLASSES, _class_material, _layout
+
+    classes, _, _ = _layout(seed, SAMPLE_AREA, SAMPLE_SPAWN)
+    masks: dict[str, np.ndarray] = {}
+    for index, name in enumerate(LAYOUT_CLASSES):
+        material = _class_material(name, world)
+        material = world.name2name.get(material, material)
+        cells = classes == index
+        masks[material] = masks[material] | cells if material in masks else cells
+    return masks
+
+
+def sample_collect_cost(world: World, seed: int = 0) -> recipes.CollectCost:
+    """What collecting each material costs from the spawn of a sample map: the way to the nearest
+    cell (Manhattan, times DETOUR), then COLLECT_STEPS a collect where it lies in a cluster and
+    LONE_STEPS where it does not; a material worldgen does not place costs what uncovering it
+    does (mining a material that leaves it behind, with no tool), else it cannot be had."""
+    masks = sample_masks(world, seed)
+    spawn = np.array(SAMPLE_SPAWN)
+    leaves_of = {}
+    for source, rule in world.collect.items():
+        if not rule.require:
+            leaves_of.setdefault(rule.leaves.material, source)
+
+    def cost(material: str, uncover: bool = True) -> tuple[float, float] | None:
+        mask = masks.get(material)
+        if mask is not None and mask.any():
+            cells = np.argwhere(mask)
+            far = np.abs(cells - spawn).sum(axis=1)
+            nearest = cells[int(np.argmin(far))]
+            cluster = int(np.sum(np.abs(cells - nearest).max(axis=1) <= CLUSTER_RADIUS))
+            return float(far.min()) * DETOUR, COLLECT_STEPS if cluster >= CLUSTER_CELLS else LONE_STEPS
+        source = leaves_of.get(material)
+        if uncover and source is not None and source != material:
+            found = cost(source, uncover=False)
+            if found is not None:
+                return found[0] + found[1], found[1] + COLLECT_STEPS
+        return None
+
+    return cost
+
+
+def check_effort(world: World, seed: int = 0) -> list[str]:
+    """Ours, for generated worlds: the cheapest make and the cheapest place (with every item,
+    tool and station they need) take at most EFFORT steps from the spawn of a sample map."""
+    cost = sample_collect_cost(world, seed)
+    problems = []
+    for kind in ("make", "place"):
+        best = recipes.cheapest(world, kind, cost)
+        if best is None:
+            problems.append(f"effort: no {kind} can be done on a sample map")
+        elif best.cost > EFFORT:
+            problems.append(f"effort: the cheapest {kind}, {best.goal[1]}, takes about {best.cost:.0f} steps on a sample map (at most {EFFORT})")
+    return problems
 
 
 def check_budget(world: World, counts: dict[str, int]) -> list[str]:
