@@ -96,3 +96,28 @@ def test_drifting_vitals_only_get_chance_rules():
     assert kinds["r_drink_water_gains_drink_1"] == "effect"
     assert kinds["r_eat_cow_may_gains_food_5"] == "may"
     assert "r_eat_cow_gains_food_5" not in kinds
+
+
+GRASS = [
+    T(1, ["has(diamond,1)", "has(wood_pickaxe,1)"], "collect(grass)", True, ["has(diamond,1)", "has(wood_pickaxe,1)", "has(sapling,1)"]),
+    T(2, ["has(diamond,2)", "has(wood_pickaxe,1)"], "collect(grass)", True),
+    T(3, ["has(wood,1)"], "collect(grass)", False),
+]
+
+
+def test_one_failure_with_several_suspects_gets_the_most_specific_rule_not_a_guess():
+    cands = failure_candidates(GRASS)
+    singles = [c for c in cands if c.rule.id in ("r_collect_grass_lacks_diamond_1", "r_collect_grass_lacks_wood_pickaxe_1")]
+    assert singles == []
+    both = [c for c in cands if "lacks_diamond_1" in c.rule.id and "lacks_wood_pickaxe_1" in c.rule.id]
+    assert len(both) == 1
+    assert "fewer than 1 diamond and fewer than 1 wood_pickaxe" in both[0].rule.gloss
+
+
+def test_suspects_seen_often_enough_stay_apart_and_the_durable_tool_is_preferred():
+    spend = T(9, ["has(diamond,2)", "facing(grass)"], "place(table)", True, ["has(diamond,1)", "facing(table)"])
+    more = [T(10 + i, ["has(wood,1)"], "collect(grass)", False) for i in range(3)]
+    cands = {c.rule.id: c for c in failure_candidates(GRASS + more + [spend], actions=["collect(grass)"])}
+    tool, resource = cands["r_collect_grass_lacks_wood_pickaxe_1"], cands["r_collect_grass_lacks_diamond_1"]
+    assert tool.support == resource.support == 4
+    assert tool.size < resource.size

@@ -116,12 +116,25 @@ def drifting_items(transitions: Sequence[Transition], bias: ModeBias) -> set[str
     return out
 
 
-def _weight(literals: Sequence[Literal], consumed: dict[str, int]) -> int:
-    """The size selection minimises: two per literal, plus one unless every literal is a count the
+def _weight(literals: Sequence[Literal], consumed: dict[str, int], spent: frozenset[str] = frozenset()) -> int:
+    """The size selection minimises: three per literal, plus one unless every literal is a count the
     action is seen to use up (an action that uses two diamonds cannot succeed with fewer: of the
-    rules that explain the same failures, that one is the safe guess)."""
+    rules that explain the same failures, that one is the safe guess), plus one when the rule asks
+    for a resource (an item some action uses up) that this action does not use: of a pickaxe and a
+    diamond that were held alike, the durable tool is the likelier requirement."""
     entailed = all(lit.family == "lacks" and consumed.get(lit.subject) == lit.k for lit in literals)
-    return 2 * len(literals) + (0 if literals and entailed else 1)
+    unused_resource = any(lit.family == "lacks" and lit.subject in spent and lit.subject not in consumed for lit in literals)
+    return 3 * len(literals) + (0 if literals and entailed else 1) + (1 if unused_resource else 0)
+
+
+def spent_items(transitions: Sequence[Transition], bias: ModeBias) -> frozenset[str]:
+    """Items some successful action (not a passive one) used up: resources, not durable tools."""
+    out = set()
+    for t in transitions:
+        if t.success and not t.stochastic and t.after and t.action_name not in bias.passive_actions:
+            before, after = view_of(t), view_of(Transition(id="after", before=t.after, action=t.action, success=True))
+            out.update(i for i, c in before.counts.items() if after.counts.get(i, 0) < c)
+    return frozenset(out)
 
 
 def _consumed(views: Sequence[StateView], transitions: Sequence[Transition], idx: Sequence[int]) -> dict[str, int]:
@@ -140,6 +153,25 @@ def _consumed(views: Sequence[StateView], transitions: Sequence[Transition], idx
     return {item: next(iter(ds)) for item, ds in amounts.items() if len(ds) == 1}
 
 
+def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: dict[str, int], bias: ModeBias) -> list[tuple[tuple[Literal, ...], int]]:
+    """One-literal bodies; where several explain exactly the same few failures (fewer than
+    ``decisive_support``) and no success tells them apart by what it used up, their conjunction
+    instead: the data cannot tell which one is the cause, and the most specific rule claims
+    failure only where every suspect is present."""
+    by_cover: dict[int, list[Literal]] = defaultdict(list)
+    for lit in alone:
+        by_cover[cover[lit][0]].append(lit)
+    out = []
+    for pos, group in by_cover.items():
+        entailed = any(lit.family == "lacks" and consumed.get(lit.subject) == lit.k for lit in group)
+        if len(group) > 1 and pos.bit_count() < bias.decisive_support and not entailed:
+            group = sorted(group, key=lambda lit: lit.sort_key)[: bias.max_specific_literals]
+            out.append((tuple(group), pos))
+        else:
+            out.extend(((lit,), pos) for lit in group)
+    return out
+
+
 def failure_candidates(
     transitions: Sequence[Transition],
     bias: ModeBias = ModeBias(),
@@ -151,6 +183,7 @@ def failure_candidates(
     views = [view_of(t) for t in transitions]
     items = sorted({i for v in views for i in v.counts})
     drifting = drifting_items(transitions, bias)
+    spent = spent_items(transitions, bias) - drifting
     by_action: dict[str, list[int]] = defaultdict(list)
     for i, t in enumerate(transitions):
         by_action[t.action].append(i)
@@ -184,7 +217,7 @@ def failure_candidates(
             return p >= bias.min_support and p >= min_precision * (p + n)
 
         alone = [lit for lit in lits if precise(*cover[lit])]
-        found.extend(((lit,), cover[lit][0]) for lit in alone)
+        found.extend(_specific_where_ambiguous(alone, cover, consumed, bias))
         if bias.max_literals >= 2 and ok_mask:
             rest = [lit for lit in lits if lit not in set(alone) and cover[lit][1]]
             rest.sort(key=lambda lit: (-cover[lit][0].bit_count(), lit.sort_key))
@@ -197,7 +230,7 @@ def failure_candidates(
                     pos, neg = pa & cover[b][0], na & cover[b][1]
                     if pos and precise(pos, neg):
                         found.append((tuple(sorted((a, b), key=lambda lit: lit.sort_key)), pos))
-        found.sort(key=lambda f: (-f[1].bit_count(), _weight(f[0], consumed), [lit.sort_key for lit in f[0]]))
+        found.sort(key=lambda f: (-f[1].bit_count(), _weight(f[0], consumed, spent), [lit.sort_key for lit in f[0]]))
         argument = _argument(action) if bias.lift else None
         for literals, pos in found[: bias.max_candidates_per_action]:
             variants = [None]
@@ -215,5 +248,5 @@ def failure_candidates(
                     gloss=_gloss(action, literals, lift),
                     provenance=Provenance(learner=learner, support=pos.bit_count()),
                 )
-                out.append(Candidate(rule, _weight(literals, consumed), pos.bit_count()))
+                out.append(Candidate(rule, _weight(literals, consumed, spent), pos.bit_count()))
     return out

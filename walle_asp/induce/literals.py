@@ -13,7 +13,9 @@ A literal whose fluent names the argument of a unary action (``go_to(tree)`` and
 :class:`ModeBias` declares what is allowed; its defaults are generic (every fluent name seen,
 every item seen, thresholds 1..max_count). ``min_unexplained``: an action never seen to succeed gets rules only once it has failed this many
 times (before, any body would be a guess, and the most general one, "always fails", would keep an
-agent from ever trying it again). ``passive_actions`` name the actions that change no
+agent from ever trying it again). ``decisive_support``: literals that explain exactly the same
+failures, fewer than this many, are not told apart by a guess: their conjunction (at most
+``max_specific_literals``) is proposed instead. ``passive_actions`` name the actions that change no
 inventory on purpose: an item that changes during them drifts on its own (vitals that time wears
 down), and the effect inducer only gives it chance rules. Per-environment bias can come from a YAML file with the
 same fields.
@@ -43,6 +45,8 @@ class ModeBias(BaseModel):
     lift: bool = True
     min_support: int = 1
     min_unexplained: int = 3
+    decisive_support: int = 3
+    max_specific_literals: int = 6
     passive_actions: tuple[str, ...] = ("go_to", "move", "noop")
     max_candidates_per_action: int = 60
 
