@@ -51,6 +51,9 @@ PURSUE = 0.65
 """The share of choices that pursue the current goal (the rest probe or survive)."""
 CAMPAIGN_PURSUE = 0.9
 """The same share while the run has not yet seen a make (or a place) succeed."""
+UNSEEN_SUCCESS = 2.0
+"""The weight of a goal to collect a material never yet collected (a drawn make, place or item
+goal weighs 1 at most)."""
 GOAL_PATIENCE = 40
 """Choices spent on one drawn goal before another is drawn (campaign goals are kept)."""
 RECONSIDER = 10
@@ -61,6 +64,8 @@ DAY = 300
 """Crafter's day length in steps (daylight as the engine computes it)."""
 LOW = 4
 WEAK = 4
+THIRSTY = 2
+"""At or below this drink, a source that hurts is drunk when none that does not is known."""
 """At or below this health the explorer steps away from threats rather than fight them."""
 DUSK = 30
 DUSK_DRINK = 7
@@ -320,11 +325,17 @@ class Explorer:
         to_night = self._steps_to_night(PREPARE) if self.night_danger else PREPARE + 1
         dusk = 0 < to_night <= DUSK
         if inv["drink"] <= (DUSK_DRINK if dusk else LOW):
-            for material in self._drink_sources():
-                if material in reachable:
-                    return f"drink({material})" if material in self.world.drink else f"collect({material})"
-            if inv["drink"] <= LOW and self._drink_sources() and not set(self._drink_sources()) & self.scene.known:
-                return Seek(self._drink_sources()[0])  # nothing that gives drink seen yet
+            sources = self._drink_sources() or (self._drink_sources(harmful=True) if inv["drink"] <= THIRSTY and inv["health"] > WEAK else [])
+            for material in sources:
+                if material in reachable and not self._short_for(material):
+                    return self._collect_action(material)
+            for material in sources:
+                if self._short_for(material) and inv["drink"] <= LOW:
+                    step = self._gather(self._short_for(material), depth=0)
+                    if step is not None and not _exploring(step):
+                        return step
+            if inv["drink"] <= LOW and sources and not set(sources) & self.scene.known:
+                return Seek(sources[0])  # nothing that gives drink seen yet
         if inv["food"] <= (DUSK_FOOD if dusk else LOW):
             for target in self._food_sources():
                 aim = "ripe_plant" if target == "plant" else target
@@ -415,15 +426,21 @@ class Explorer:
                 out.add((distance, kind))
         return [kind for _, kind in sorted(out)]
 
-    def _drink_sources(self) -> list[str]:
+    def _drink_sources(self, harmful: bool = False) -> list[str]:
+        """Materials whose collecting or drinking gives drink (those that hurt only if ``harmful``),
+        the ones needing nothing first."""
         out = []
         for material, rule in self.world.collect.items():
             effect = self.world.drink.get(material)
             gain = rule.fixed.get("drink", 0) + (effect.inc_drink_func if effect else 0)
             harm = effect.inc_damage_func if effect else 0
-            if gain > 0 and harm >= 0 and not rule.require:
+            if gain > 0 and (harm >= 0) != harmful:
                 out.append(material)
-        return sorted(out)
+        return sorted(out, key=lambda m: (bool(self.world.collect[m].require), m))
+
+    def _short_for(self, material: str) -> dict[str, int]:
+        """What collecting ``material`` requires that is not held."""
+        return {i: n for i, n in self.world.collect[material].require.items() if self._have(i) < n}
 
     def _food_sources(self) -> list[str]:
         out = []
@@ -500,7 +517,8 @@ class Explorer:
         if goal[0] == "item":
             return self._have(goal[1]) >= goal[2]
         last = self.transitions[-1] if self.transitions else None
-        return last is not None and last.action == f"{goal[0]}({goal[1]})" and last.success
+        action = self._collect_action(goal[1]) if goal[0] == "collect" else f"{goal[0]}({goal[1]})"
+        return last is not None and last.action == action and last.success
 
     def _new_goal(self) -> tuple | None:
         campaign = self._campaign()
@@ -514,7 +532,18 @@ class Explorer:
         for goal in goals:
             done = self.seen[(f"{goal[0]}({goal[1]})", True)] if goal[0] != "item" else 0
             weights.append(1.0 / (1 + done))
+        for material in self._never_collected():
+            goals.append(("collect", material))
+            weights.append(UNSEEN_SUCCESS)
         return self.rng.choices(goals, weights=weights)[0] if goals else None
+
+    def _collect_action(self, material: str) -> str:
+        return f"drink({material})" if material in self.world.drink else f"collect({material})"
+
+    def _never_collected(self) -> list[str]:
+        """Materials whose collecting (or drinking) was seen to fail and never to succeed: what the
+        run has not yet shown about them is what they need."""
+        return [m for m in self.world.collect if self.seen[(self._collect_action(m), False)] and not self.seen[(self._collect_action(m), True)]]
 
     def _cheapest(self, kind: str) -> recipes.Estimate | None:
         return recipes.cheapest(self.world, kind, self._collect_cost, self._inventory(), self._standing())
@@ -534,6 +563,11 @@ class Explorer:
         kind, name = goal[0], goal[1]
         if kind == "item":
             return self._acquire(goal[1], goal[2], depth)
+        if kind == "collect":
+            need = {i: n for i, n in self.world.collect[name].require.items() if self._have(i) < n}
+            if need:
+                return self._gather(need, depth)
+            return self._collect_action(name) if name in self._reachable() else Seek(name)
         if kind == "place":
             demand, missing = recipes.demand_of(self.world, goal)
         else:
