@@ -35,6 +35,8 @@ sleep: a skill whose first primitive is replaced stops there and fails.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import logging
 from dataclasses import dataclass
 
@@ -82,6 +84,8 @@ class Skills:
         """``stop_when_hurt``: navigation gives up when the player loses ``UNDER_ATTACK`` health on
         the way, so that an agent can fight back (a stochastic go_to failure)."""
         self.stop_when_hurt = stop_when_hurt
+        self.on_enter: Callable[[str | None, int, int], None] | None = None
+        """Called after a move that entered a cell: its material, health before and after."""
         self.env = env
         self.scene = scene or Scene(env.engine.area)
         self.run_seed = run_seed
@@ -116,12 +120,15 @@ class Skills:
         if direction:
             dx, dy = DIRECTIONS[direction]
             material, obj = self.env.engine.world[(start[0] + dx, start[1] + dy)]
+        health = self.env.player.health
         _, reward, _, info = self.env.step(name)
         self._steps += 1
         self._reward += reward
         self.scene.observe(self.env)
         if direction and info["outcome"].kind == "move":
             self.scene.note_move(direction, start, self.scene.pos != start, material, obj is not None)
+            if self.on_enter is not None and self.scene.pos != start:
+                self.on_enter(material, health, self.env.player.health)
         return info
 
     # ------------------------------------------------------------------ running one action

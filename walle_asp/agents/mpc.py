@@ -4,7 +4,8 @@ Each decision: the planner proposes an action; the world model checks it (and, w
 ``k > 1``, the next ``k - 1`` actions the planner would take in the states the model predicts);
 when a step is predicted to fail, the world model's feedback (the rule, the unmet conditions, the
 knowledge graph's hints) is absorbed into the planner's beliefs and the planner proposes again,
-up to ``rounds`` times. Without a world model (the common-sense agent) the first proposal is
+up to ``rounds`` times. An action the model predicts to succeed but to cost too much of a vital
+(see :meth:`MPC.harm`) is turned down the same way. Without a world model (the common-sense agent) the first proposal is
 committed as it is.
 """
 
@@ -15,6 +16,12 @@ from dataclasses import dataclass, field
 
 from ..worldmodel import Judgement, WorldModel
 from .planner import EXPLORE, Planner, Step
+
+
+VITALS = ("health", "food", "drink", "energy")
+HARM_HEALTH = 2
+HARM_VITAL = 3
+VITAL_FLOOR = 3
 
 
 @dataclass
@@ -33,6 +40,7 @@ class MPC:
     model: WorldModel | None = None
     rounds: int = 4
     lookahead: int = 1
+    judge_harm: bool = True
 
     def decide(self, facts: list[str], unlocked: Iterable[str], blocked: set[str], hurt: bool = False) -> Decision:
         unlocked = set(unlocked)
@@ -46,13 +54,41 @@ class MPC:
                 return Decision(step.action, step.goal, round_, feedback, seek=step.seek)
             failing = self._first_failure(facts, step, unlocked, blocked | rejected)
             if failing is None:
-                return Decision(step.action, step.goal, round_, feedback, predicted_ok=True)
+                harm = self.harm(facts, step.action)
+                if harm is None:
+                    return Decision(step.action, step.goal, round_, feedback, predicted_ok=True)
+                feedback.append(f"{step.action} is predicted to cost {harm}")
+                rejected.add(step.action)
+                continue
             action, judgement = failing
             feedback.append(judgement.feedback(action))
             changed = self.planner.book.absorb(action, judgement)
             if not changed or action == step.action:
                 rejected.add(action)
         return Decision(EXPLORE, "every proposal predicted to fail", self.rounds, feedback, predicted_ok=False)
+
+    def harm(self, facts: Iterable[str], action: str) -> str | None:
+        """What ``action`` is predicted to cost (certain or possible effects) when that is too much:
+        HARM_HEALTH health or more, or HARM_VITAL or more of another vital that it leaves below
+        VITAL_FLOOR; None when the cost is bearable."""
+        if not self.judge_harm or self.model is None:
+            return None
+        counts = {}
+        for fact in facts:
+            if fact.startswith("has(") and fact.count(",") == 1:
+                item, n = fact[4:-1].split(",")
+                counts[item] = int(n)
+        worst: dict[str, int] = {}
+        for _rule, _kind, term in self.model.effects(list(facts), action):
+            if term.startswith("lost(") and term.count(",") == 1:
+                item, n = term[5:-1].split(",")
+                if item in VITALS and n.isdigit():
+                    worst[item] = max(worst.get(item, 0), int(n))
+        for item, loss in sorted(worst.items()):
+            left = counts.get(item, 0) - loss
+            if (item == "health" and loss >= HARM_HEALTH) or (item != "health" and loss >= HARM_VITAL and left < VITAL_FLOOR):
+                return f"{loss} {item}"
+        return None
 
     def _first_failure(self, facts: list[str], step: Step, unlocked: set[str], blocked: set[str]) -> tuple[str, Judgement] | None:
         """The first action of the planner's next ``lookahead`` steps the model predicts to fail."""

@@ -42,6 +42,10 @@ log = logging.getLogger(__name__)
 AGENT_KINDS = ("prior", "walle", "oracle")
 FRONTIER_STEPS = 8
 BLOCK_STEPS = 40
+SAFE_HEALTH = 5
+"""Experiments (actions tried only to learn what they do) wait until health is at least this."""
+SUDDEN_LOSS = 3
+"""A loss of at least this much health in the step that enters new ground is blamed on it."""
 
 
 class AgentSpec(BaseModel):
@@ -149,6 +153,9 @@ class AgentRun:
         self.env = MarsEnv(self.world)
         self.scene = Scene(self.env.engine.area, beliefs=Beliefs(), learn_materials=True)
         self.skills = Skills(self.env, self.scene, run_seed=seed, stop_when_hurt=True)
+        self.safe_ground: set[str] = set()
+        if spec.kind != "prior" and "scene" in spec.knowledge:
+            self.skills.on_enter = self._on_enter
         self.prior = prior or _prior_rules()
         self.actions = action_universe(self.world)
         self.prior_book = RecipeBook.from_kg(build(self.prior, actions=self.actions))
@@ -256,7 +263,7 @@ class AgentRun:
             predicted_failures += len(decision.feedback)
             action = decision.action
             if action == EXPLORE:
-                curious = self.aligner is not None and self.spec.experiments and learning
+                curious = self.aligner is not None and self.spec.experiments and learning and health >= SAFE_HEALTH
                 action = self._experiment(facts, rng, blocked) if curious else None
                 if action is None:
                     self._explore(rng, decision.seek)
@@ -315,6 +322,19 @@ class AgentRun:
             seconds=round(time.perf_counter() - start, 3),
             died=bool(info["dead"]),
         )
+
+    def _on_enter(self, material: str | None, health_before: int, health_after: int) -> None:
+        """The scene graph's lesson of a step: ground first entered with a sudden loss of health
+        (a death trap, as Mars's terrain can make coal) is kept away from from now on; ground
+        entered unharmed is trusted. The common-sense agent learns nothing of it."""
+        if material is None:
+            return
+        if health_before - health_after >= SUDDEN_LOSS and material not in self.safe_ground:
+            self.scene.beliefs.walkable.discard(material)
+            self.scene.beliefs.avoid.add(material)
+            log.info("%s: %s keeps off %s from now on (entering it cost %d health)", self.world_name, self.spec.label, material, health_before - health_after)
+        elif health_after >= health_before:
+            self.safe_ground.add(material)
 
     def _experiment(self, facts: list[str], rng: random.Random, blocked: set[str]) -> str | None:
         """An action on a reachable material that has not been tried in this run."""

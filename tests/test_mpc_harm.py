@@ -1,0 +1,67 @@
+"""MPC turns down what the world model predicts to cost too much; agents keep off deadly ground."""
+
+from __future__ import annotations
+
+from walle_asp.agents.mpc import MPC
+from walle_asp.agents.planner import EXPLORE, Step
+from walle_asp.agents.runner import SUDDEN_LOSS, AgentRun, AgentSpec
+from walle_asp.rulefile import gate_text
+from walle_asp.worldmodel import WorldModel
+
+RULES = """\
+% r_skeleton_costs_food: killing a skeleton costs 6 food (p 1)
+may(r_skeleton_costs_food,T,lost(food,6)) :- occurs(T,attack(skeleton)), not failed(T), count(T,food,N), N >= 6.
+% r_zombie_costs_health: killing a zombie costs 1 health (p 1)
+may(r_zombie_costs_health,T,lost(health,1)) :- occurs(T,attack(zombie)), not failed(T), count(T,health,N), N >= 1.
+"""
+
+
+class Scripted:
+    """A planner that proposes its actions in order, skipping what MPC turned down."""
+
+    def __init__(self, actions):
+        self.actions = actions
+        self.book = None
+
+    def propose(self, facts, unlocked, blocked=frozenset(), hurt=False):
+        for action in self.actions:
+            if action not in blocked:
+                return Step(action, 1.0, "goal")
+        return None
+
+
+def _mpc(actions, **kw):
+    return MPC(Scripted(actions), WorldModel([gate_text(RULES, "r.lp")]), rounds=3, lookahead=1, **kw)
+
+
+FACTS = ["has(food,6)", "has(health,9)", "facing(skeleton)"]
+
+
+def test_an_action_predicted_to_cost_too_much_is_turned_down_with_the_reason():
+    decision = _mpc(["attack(skeleton)", "attack(zombie)"]).decide(FACTS, set(), set())
+    assert decision.action == "attack(zombie)"
+    assert decision.feedback == ["attack(skeleton) is predicted to cost 6 food"]
+
+
+def test_a_bearable_cost_is_accepted_and_harm_judging_can_be_switched_off():
+    assert _mpc(["attack(zombie)"]).decide(FACTS, set(), set()).action == "attack(zombie)"
+    assert _mpc(["attack(skeleton)"], judge_harm=False).decide(FACTS, set(), set()).action == "attack(skeleton)"
+    plenty = ["has(food,9)", "has(health,9)"]
+    assert _mpc(["attack(skeleton)"]).decide(plenty, set(), set()).action == "attack(skeleton)"
+
+
+def test_when_everything_costs_too_much_the_agent_explores():
+    decision = _mpc(["attack(skeleton)"]).decide(FACTS, set(), set())
+    assert decision.action == EXPLORE
+
+
+def test_ground_that_hurts_when_first_entered_is_kept_off_and_trusted_ground_is_not():
+    run = AgentRun(AgentSpec(kind="walle"), "default", steps=50, seed=0)
+    assert run.skills.on_enter == run._on_enter
+    run._on_enter("grass", 9, 9)
+    run._on_enter("grass", 9, 9 - SUDDEN_LOSS)
+    assert "grass" not in run.scene.beliefs.avoid
+    run._on_enter("coal", 9, 1)
+    assert "coal" in run.scene.beliefs.avoid and "coal" not in run.scene.beliefs.walkable
+    prior = AgentRun(AgentSpec(kind="prior"), "default", steps=50, seed=0)
+    assert prior.skills.on_enter is None
