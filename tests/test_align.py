@@ -93,3 +93,24 @@ def test_patience_stops_when_the_cover_rate_stops_rising():
     result = align(batches, PRIOR, AlignConfig(patience=1))
     assert len(result.iterations) < 6
     assert aligner.should_stop() is False
+
+
+def test_a_requirement_grounded_only_in_a_refuted_cost_goes_with_it():
+    from walle_asp.align import _surviving
+
+    prior = gate_text("""
+% r_cs_furnace_needs_stone: a furnace needs 4 stone
+fails(r_cs_furnace_needs_stone,T) :- occurs(T,place(furnace)), count(T,stone,N), N < 4.
+% r_cs_furnace_uses_stone: a furnace uses 4 stone
+effect(r_cs_furnace_uses_stone,T,lost(stone,4)) :- occurs(T,place(furnace)), not failed(T).
+% r_cs_table_needs_wood: a table needs 1 wood
+fails(r_cs_table_needs_wood,T) :- occurs(T,place(table)), count(T,wood,N), N < 1.
+""", "prior.lp")
+    # a furnace placed with stone to spare, and none of it used: the cost is refuted
+    placed = Transition(id="t1", before=["has(stone,5)", "has(iron,4)"], action="place(furnace)", success=True, after=["has(stone,5)", "near(furnace)"])
+    kept = {r.id for r in _surviving(prior, check([prior], [placed], explain=False))}
+    assert kept == {"r_cs_table_needs_wood"}
+    # when the cost holds, the requirement stays
+    used = placed.model_copy(update={"after": ("has(stone,1)", "has(iron,4)", "near(furnace)")})
+    kept = {r.id for r in _surviving(prior, check([prior], [used], explain=False))}
+    assert kept == {"r_cs_furnace_needs_stone", "r_cs_furnace_uses_stone", "r_cs_table_needs_wood"}

@@ -101,8 +101,23 @@ def cover_rate(prior_report: CheckReport | set[str], model_report: CheckReport, 
 
 
 def _surviving(prior: RuleSet, report: CheckReport) -> list[Rule]:
+    """The prior's rules no transition contradicts, less each requirement of ``K`` of an item whose
+    only ground was that the action uses ``K`` of it, once a success showed that it does not."""
     bad = {r.id for r in report.rules if r.contradicts or r.refuted}
+    unused = set()
+    for rule in prior.rules:
+        match = _USES.match(rule.clause)
+        if match and rule.id in bad and rule.kind == "effect":
+            unused.add((match["action"], match["item"], match["k"]))
+    for rule in prior.rules:
+        match = _NEEDS.match(rule.clause)
+        if match and (match["action"], match["item"], match["k"]) in unused:
+            bad.add(rule.id)
     return [r for r in prior.rules if r.id not in bad]
+
+
+_USES = re.compile(r"^effect\(r_[a-z0-9_]+,T,lost\((?P<item>[a-z0-9_]+),(?P<k>[0-9]+)\)\) :- occurs\(T,(?P<action>[a-z_]+\([a-z0-9_]+\))\), not failed\(T\)\.$")
+_NEEDS = re.compile(r"^fails\(r_[a-z0-9_]+,T\) :- occurs\(T,(?P<action>[a-z_]+\([a-z0-9_]+\))\), count\(T,(?P<item>[a-z0-9_]+),N\), N < (?P<k>[0-9]+)\.$")
 
 
 _EFFECT_KEY = re.compile(r"^(?:effect|may)\(r_[a-z0-9_]+,T,(?P<effect>.+)\) :- occurs\(T,(?P<action>[^)]*\)?)\)")
