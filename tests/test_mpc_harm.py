@@ -65,3 +65,22 @@ def test_ground_that_hurts_when_first_entered_is_kept_off_and_trusted_ground_is_
     assert "coal" in run.scene.beliefs.avoid and "coal" not in run.scene.beliefs.walkable
     prior = AgentRun(AgentSpec(kind="prior"), "default", steps=50, seed=0)
     assert prior.skills.on_enter is None
+
+
+def test_an_action_that_only_ever_failed_is_tried_again_once_more_is_held():
+    import random
+
+    from walle_asp.records import Transition
+
+    run = AgentRun(AgentSpec(kind="walle"), "default", steps=50, seed=0)
+    poor = ["has(coal,1)", "has(health,9)", "facing(grass)"]
+    for i in range(3):
+        run._note_outcome(Transition(id=f"t{i}", before=poor, action="place(table)", success=False))
+    rng = random.Random(0)
+    assert run._retry(poor) == []
+    richer = ["has(coal,4)", "has(health,5)", "facing(grass)"]
+    assert run._retry(richer) == ["place(table)"]
+    assert run._experiment(richer, rng, set()) == "place(table)"
+    assert run._retry(richer) == []  # one try per richer state
+    run._note_outcome(Transition(id="t9", before=["has(coal,5)"], action="place(table)", success=True))
+    assert run._retry(["has(coal,9)"]) == []

@@ -34,7 +34,7 @@ from ..llm.config import LLMConfig
 from ..records import RuleFileHeader, RuleSet, Transition
 from ..worldmodel import WorldModel
 from .beliefs import RecipeBook
-from .mpc import MPC
+from .mpc import MPC, VITALS
 from .planner import EXPLORE, Planner
 
 log = logging.getLogger(__name__)
@@ -173,6 +173,9 @@ class AgentRun:
         self.kg: KnowledgeGraph | None = None
         self._rebuild([])
         self.tried: set[str] = set()
+        self.succeeded: set[str] = set()
+        self.richest_failure: dict[str, Counter] = {}
+        """Per action that never succeeded: the most of each item held at any of its failures."""
         self.learn_seconds = 0.0
         self.seen_near: dict[str, Counter] = {}
         if spec.kind == "oracle":
@@ -279,6 +282,7 @@ class AgentRun:
             planner.observe(t.action, t.success, _gained(t))
             actions += 1
             self.tried.add(t.action)
+            self._note_outcome(t)
             if not t.success:
                 fails += 1
                 failures[t.action] += 1
@@ -336,8 +340,39 @@ class AgentRun:
         elif health_after >= health_before:
             self.safe_ground.add(material)
 
+    def _note_outcome(self, t: Transition) -> None:
+        if t.success:
+            self.succeeded.add(t.action)
+            self.richest_failure.pop(t.action, None)
+        elif t.action_name in RETRIED and t.action not in self.succeeded:
+            richest = self.richest_failure.setdefault(t.action, Counter())
+            for item, n in _holdings(t.before).items():
+                richest[item] = max(richest[item], n)
+
+    def _retry(self, facts: Sequence[str]) -> list[str]:
+        """Actions that have only ever failed, now that more of some item is held than at any of
+        their failures: "it always fails" is a guess from poorer states, worth one more try."""
+        held = _holdings(facts)
+        reachable = {f[10:-1] for f in facts if f.startswith("reachable(")}
+        out = []
+        for action, richest in sorted(self.richest_failure.items()):
+            target = action[action.index("(") + 1 : -1] if "(" in action else None
+            if action.startswith(("collect(", "drink(")) and target not in reachable:
+                continue
+            if any(n > richest[i] for i, n in held.items()):
+                out.append(action)
+        return out
+
     def _experiment(self, facts: list[str], rng: random.Random, blocked: set[str]) -> str | None:
-        """An action on a reachable material that has not been tried in this run."""
+        """An action on a reachable material that has not been tried in this run, or one that has
+        only ever failed and may not now (see :meth:`_retry`)."""
+        retry = self._retry(facts)
+        if retry:
+            action = rng.choice(retry)
+            richest = self.richest_failure[action]
+            for item, n in _holdings(facts).items():
+                richest[item] = max(richest[item], n)  # the next retry needs more still
+            return action
         options = []
         for f in facts:
             if f.startswith("reachable(") and f.endswith(")"):
@@ -383,6 +418,21 @@ class AgentRun:
             self.skills.primitive(f"move_{direction}")
             if self.scene.pos == start:
                 break
+
+
+RETRIED = ("place", "make", "collect", "drink")
+"""Kinds of action an experiment tries again after it has only ever failed."""
+
+
+def _holdings(facts: Sequence[str]) -> Counter:
+    """Items held (vitals left out: they are not what an action needs)."""
+    out: Counter = Counter()
+    for fact in facts:
+        if fact.startswith("has(") and fact.endswith(")"):
+            item, _, n = fact[4:-1].rpartition(",")
+            if item not in VITALS and n.isdigit():
+                out[item] = int(n)
+    return out
 
 
 def _count(facts: Sequence[str], item: str) -> int:
