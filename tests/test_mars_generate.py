@@ -88,3 +88,17 @@ def test_changes_are_named():
     assert parse_changes("task, terrain") == ("terrain", "task")
     with pytest.raises(BadInputError, match="expected some of terrain, survival, task"):
         parse_changes("")
+
+
+def test_a_world_where_nothing_feeds_without_hurting_is_not_playable():
+    from walle_asp.envs.mars.generate import check_playable
+
+    data = yaml.safe_load(preset_path("default").read_text())
+    assert check_playable(parse_world(yaml.safe_dump(data), "ok")) == []
+    for spec in data["npc_objects"].values():
+        if spec.get("eatable") and spec.get("inc_food_func", 0) > 0:
+            spec["eat_health_damage_func"] = -1
+    problems = check_playable(parse_world(yaml.safe_dump(data), "starving"))
+    assert problems == ["playable: nothing can be eaten for food without losing health"]
+    world, _ = new_world(223, "terrain,survival,task")
+    assert check_playable(world) == []

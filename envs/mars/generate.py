@@ -115,6 +115,8 @@ class Rules:
     drink_values: tuple[tuple[int, int, int], ...]
     drink_gain: dict[str, int]
     """Per minable material, the drink it gives at once (receive plus drink effect)."""
+    feeds: bool = False
+    """Some creature or plant can be eaten for food at no cost in health."""
 
     @classmethod
     def of(cls, world: World) -> "Rules":
@@ -131,6 +133,7 @@ class Rules:
             npc_values=tuple((n.closable_health_damage_func, n.eat_health_damage_func, n.arrow_damage_func, n.inc_food_func, n.inc_thirst_func) for n in world.npc_objects.values()),
             drink_values=tuple((d.inc_drink_func, d.inc_damage_func, d.inc_food_func) for d in world.drink.values()),
             drink_gain={m: r.fixed.get("drink", 0) + (world.drink[m].inc_drink_func if m in world.drink else 0) for m, r in world.collect.items()},
+            feeds=any(n.eatable and n.inc_food_func > 0 and n.eat_health_damage_func >= 0 for n in world.npc_objects.values()),
         )
 
     @classmethod
@@ -150,6 +153,7 @@ class Rules:
             npc_values=tuple((n["closable_health_damage_func"], n["eat_health_damage_func"], n["arrow_damage_func"], n["inc_food_func"], n["inc_thirst_func"]) for n in data["npc_objects"].values()),
             drink_values=tuple((d["inc_drink_func"], d["inc_damage_func"], d["inc_food_func"]) for d in (data.get("drink") or {}).values()),
             drink_gain={m: _raw_drink_gain(data, m, r) for m, r in data["collect"].items()},
+            feeds=any(n["eatable"] and n["inc_food_func"] > 0 and n["eat_health_damage_func"] >= 0 for n in data["npc_objects"].values()),
         )
 
 
@@ -279,13 +283,15 @@ def check_reachability(world: World | Rules) -> list[str]:
 def check_playable(world: World | Rules) -> list[str]:
     """Our addition to Mars's check, for generated worlds: an early game exists.
 
-    Some material gives drink when mined with no tool or item, and a table can be placed before
-    any tool is made, so that a few hundred steps can see every kind of action succeed.
+    Some material gives drink when mined with no tool or item, something can be eaten for food
+    without losing health, and a table can be placed before any tool is made, so that a few hundred steps can see every kind of action succeed.
     """
     rules = _view(world)
     problems = []
     if not any(gain > 0 and not rules.collect[m][0] for m, gain in rules.drink_gain.items()):
         problems.append("playable: no material gives drink without a requirement")
+    if not rules.feeds:
+        problems.append("playable: nothing can be eaten for food without losing health")
     before_tools = derivable(rules, exclude=frozenset(f"make_{t}" for t in rules.make))
     if rules.place.get("table") and "place_table" not in before_tools:
         problems.append("playable: a table cannot be placed before some tool is made")
