@@ -119,6 +119,10 @@ class PlanReport:
             "states": [list(s) for s in self.states],
         }
 
+    def why_lines(self) -> list[str]:
+        """The failing step's missing conditions, then the knowledge graph's hints, a line each."""
+        return [f"missing: {r.words()}" for r in self.missing] + [f"hint: {h}" for h in self.hints]
+
 
 _WHY_SHOW = "#show why(R,T,X) : why(R,T,X), first_failure(T).\n"
 

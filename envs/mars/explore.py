@@ -330,8 +330,9 @@ class Explorer:
                 if material in reachable and not self._short_for(material):
                     return self._collect_action(material)
             for material in sources:
-                if self._short_for(material) and inv["drink"] <= LOW:
-                    step = self._gather(self._short_for(material), depth=0)
+                short = self._short_for(material)
+                if short and inv["drink"] <= LOW:
+                    step = self._gather(short, depth=0)
                     if step is not None and not _exploring(step):
                         return step
             if inv["drink"] <= LOW and sources and not set(sources) & self.scene.known:
@@ -460,8 +461,7 @@ class Explorer:
             options.append((f"place({thing})", 1.0))
         for material in MATERIALS:
             weight = 0.9 if material in reachable else (0.15 if material in known else 0.05)
-            kind = "drink" if material in self.world.drink else "collect"
-            options.append((f"{kind}({material})", weight))
+            options.append((self._collect_action(material), weight))
         for target in MATERIALS + tuple(CREATURES) + ("plant", "ripe_plant"):
             options.append((f"go_to({target})", 0.12 if target in reachable else 0.04))
         for kind in seen_kinds:
@@ -564,7 +564,7 @@ class Explorer:
         if kind == "item":
             return self._acquire(goal[1], goal[2], depth)
         if kind == "collect":
-            need = {i: n for i, n in self.world.collect[name].require.items() if self._have(i) < n}
+            need = self._short_for(name)
             if need:
                 return self._gather(need, depth)
             return self._collect_action(name) if name in self._reachable() else Seek(name)
@@ -627,7 +627,7 @@ class Explorer:
                 return self._acquire(needed, count, depth + 1)
         material = source.material
         if material in self._reachable():
-            return f"drink({material})" if material in self.world.drink else f"collect({material})"
+            return self._collect_action(material)
         return Seek(material)
 
     def _place(self, thing: str, anchors: tuple[str, ...]) -> str | Walk | None:

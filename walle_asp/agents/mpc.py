@@ -15,7 +15,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 from ..worldmodel import Judgement, WorldModel
-from .planner import EXPLORE, Planner, Step
+from .planner import EXPLORE, Planner, Step, View
 
 
 VITALS = ("health", "food", "drink", "energy")
@@ -73,11 +73,7 @@ class MPC:
         VITAL_FLOOR; None when the cost is bearable."""
         if not self.judge_harm or self.model is None:
             return None
-        counts = {}
-        for fact in facts:
-            if fact.startswith("has(") and fact.count(",") == 1:
-                item, n = fact[4:-1].split(",")
-                counts[item] = int(n)
+        counts = View.of(facts).counts
         worst: dict[str, int] = {}
         for _rule, _kind, term in self.model.effects(list(facts), action):
             if term.startswith("lost(") and term.count(",") == 1:

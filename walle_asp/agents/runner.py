@@ -35,7 +35,7 @@ from ..records import RuleFileHeader, RuleSet, Transition
 from ..worldmodel import WorldModel
 from .beliefs import RecipeBook
 from .mpc import MPC, VITALS
-from .planner import EXPLORE, Planner
+from .planner import EXPLORE, Planner, View
 
 log = logging.getLogger(__name__)
 
@@ -426,13 +426,7 @@ RETRIED = ("place", "make", "collect", "drink")
 
 def _holdings(facts: Sequence[str]) -> Counter:
     """Items held (vitals left out: they are not what an action needs)."""
-    out: Counter = Counter()
-    for fact in facts:
-        if fact.startswith("has(") and fact.endswith(")"):
-            item, _, n = fact[4:-1].rpartition(",")
-            if item not in VITALS and n.isdigit():
-                out[item] = int(n)
-    return out
+    return Counter({item: n for item, n in View.of(facts).counts.items() if item not in VITALS})
 
 
 def _count(facts: Sequence[str], item: str) -> int:

@@ -35,10 +35,8 @@ def _show_plan(title: str, report, plan: list[str]) -> None:
         return
     step = report.failed_step
     print(f"  {title}: step {step} ({plan[step - 1]}) predicted to fail by {', '.join(report.rules)}")
-    for r in report.missing:
-        print(f"      missing: {r.words()}")
-    for h in report.hints:
-        print(f"      hint: {h}")
+    for line in report.why_lines():
+        print(f"      {line}")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -78,8 +78,6 @@ def run(args: argparse.Namespace) -> int:
     else:
         step = report.failed_step
         print(f"step {step} ({plan[step - 1]}) is predicted to fail: {', '.join(report.rules)}")
-        for r in report.missing:
-            print(f"  missing: {r.words()}")
-        for h in report.hints:
-            print(f"  hint: {h}")
+        for line in report.why_lines():
+            print(f"  {line}")
     return 0 if report.ok else 1
