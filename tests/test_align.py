@@ -114,3 +114,28 @@ fails(r_cs_table_needs_wood,T) :- occurs(T,place(table)), count(T,wood,N), N < 1
     used = placed.model_copy(update={"after": ("has(stone,1)", "has(iron,4)", "near(furnace)")})
     kept = {r.id for r in _surviving(prior, check([prior], [used], explain=False))}
     assert kept == {"r_cs_furnace_needs_stone", "r_cs_furnace_uses_stone", "r_cs_table_needs_wood"}
+
+
+def test_a_refuted_where_rule_is_revised_to_what_was_not_refuted():
+    prior = gate_text("""
+% cs_on/2: where a plant grows, by common sense
+cs_on(plant,grass).
+% r_cs_plant_where: a plant can only be placed on grass
+fails(r_cs_plant_where,T) :- occurs(T,place(plant)), holds(T,facing(M)), not cs_on(plant,M).
+""", "prior.lp")
+    seen = [
+        Transition(id="t1", before=["facing(sand)", "has(sapling,1)"], action="place(plant)", success=True, after=["facing(plant)"]),
+        Transition(id="t2", before=["facing(grass)", "has(sapling,1)"], action="place(plant)", success=True, after=["facing(plant)"]),
+        Transition(id="t3", before=["facing(tree)", "has(sapling,1)"], action="place(plant)", success=False, after=["facing(tree)", "has(sapling,1)"]),
+    ]
+    aligner = Aligner(prior, AlignConfig(learn_effects=False))
+    aligner.step(seen)
+    rules = {r.id: r for r in aligner.model.rules}
+    assert "r_cs_plant_where" not in rules
+    revised = rules["r_cs_plant_where_revised"]
+    assert revised.clause.endswith("not cs_on(plant,M), not holds(T,facing(sand)).")
+    assert "except sand, where it was seen to succeed" in revised.gloss
+    assert revised.provenance.source == ("r_cs_plant_where",)
+    water = Transition(id="t4", before=["facing(water)", "has(sapling,1)"], action="place(plant)", success=False, after=["facing(water)"])
+    report = check([aligner.model], seen + [water], explain=False)
+    assert not report.mispredicted

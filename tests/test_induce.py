@@ -121,3 +121,32 @@ def test_suspects_seen_often_enough_stay_apart_and_the_durable_tool_is_preferred
     tool, resource = cands["r_collect_grass_lacks_wood_pickaxe_1"], cands["r_collect_grass_lacks_diamond_1"]
     assert tool.support == resource.support == 4
     assert tool.size < resource.size
+
+
+MAKE_PICKAXE = T(20, ["has(wood,2)", "near(table)"], "make(wood_pickaxe)", True, ["has(wood,1)", "has(wood_pickaxe,1)", "near(table)"])
+SPEND_STONE = T(21, ["has(stone,2)", "facing(grass)"], "place(stone)", True, ["has(stone,1)", "facing(stone)"])
+
+
+def test_suspects_narrow_to_the_missing_tool():
+    # one failure lacking a stone (a resource), a pickaxe (made, never used up) and a table nearby
+    grass = [
+        T(1, ["has(stone,1)", "has(wood_pickaxe,1)", "near(table)"], "collect(grass)", True),
+        T(2, [], "collect(grass)", False),
+    ]
+    cands = {c.rule.id: c for c in failure_candidates(grass + [MAKE_PICKAXE, SPEND_STONE], actions=["collect(grass)"])}
+    assert "r_collect_grass_lacks_wood_pickaxe_1" in cands
+    assert not [rid for rid in cands if "lacks_stone" in rid or rid == "r_collect_grass_no_near_table"]
+    tool = cands["r_collect_grass_lacks_wood_pickaxe_1"]
+    assert tool.size == min(c.size for c in cands.values())
+
+
+def test_what_the_map_happens_to_show_weighs_more_than_a_missing_tool():
+    tree = [T(i, [], "collect(tree)", False) for i in range(4)] + [
+        T(9, ["has(wood_pickaxe,1)", "reachable(coal)"], "collect(tree)", True),
+    ]
+    cands = {c.rule.id: c for c in failure_candidates(tree + [MAKE_PICKAXE], actions=["collect(tree)"])}
+    tool, map_fact = cands["r_collect_tree_lacks_wood_pickaxe_1"], cands["r_collect_tree_no_reachable_coal"]
+    assert tool.support == map_fact.support == 4
+    assert tool.size < map_fact.size
+    plain = {c.rule.id: c for c in failure_candidates(tree + [MAKE_PICKAXE], ModeBias(weak_fluent_names=()), actions=["collect(tree)"])}
+    assert plain["r_collect_tree_no_reachable_coal"].size == tool.size

@@ -71,3 +71,21 @@ def test_explore_refuses_bad_arguments(cli, tmp_path):
     assert code == 2 and "no such preset or file" in err
     code, _, err = cli("explore", "--world", "default", "--steps", "0", "--out", str(tmp_path / "x.jsonl"))
     assert code == 2 and "--episodes and --steps must be at least 1" in err
+
+
+def test_probes_favour_an_outcome_not_yet_recorded():
+    from walle_asp.envs.mars.explore import NOVEL_OUTCOME, Explorer
+
+    explorer = Explorer(load_world("survival_task"), seed=0, steps=100)
+    explorer.skills.begin_episode(1, 0)
+    inventory = explorer.env.player.inventory
+    inventory["sapling"] = 0
+    # survival_task: drinking from lava needs a sapling
+    assert explorer._expected("drink(lava)") is False
+    assert explorer._expected("make(wood_pickaxe)") is False  # no table nearby
+    assert explorer._expected("sleep") is None
+    explorer.seen[("drink(lava)", True)] = 4
+    assert explorer._novelty("drink(lava)") == NOVEL_OUTCOME
+    inventory["sapling"] = 1
+    assert explorer._expected("drink(lava)") is True
+    assert explorer._novelty("drink(lava)") == 1.0

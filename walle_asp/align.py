@@ -116,6 +116,50 @@ def _surviving(prior: RuleSet, report: CheckReport) -> list[Rule]:
     return [r for r in prior.rules if r.id not in bad]
 
 
+def _revisions(prior: RuleSet, bad: set[str], buffer: Sequence[Transition]) -> list[Rule]:
+    """Refuted failure rules of the prior that read what the player faces or stands on through a
+    variable (``holds(T,facing(M))``), each specialised to exclude the values its contradicting
+    successes held: the least change that makes it consistent keeps the part nobody refuted (a
+    plant seen placed on sand no longer "can only be placed on grass", yet still not on a tree)."""
+    revisable = [r for r in prior.rules if r.id in bad and r.kind == "fail" and _OPEN_CONTEXT.search(r.clause)]
+    if not revisable:
+        return []
+    table = fire_table(prior, buffer)
+    by_id = {t.id: t for t in buffer}
+    out = []
+    for rule in revisable:
+        kinds = {m["kind"] for m in _OPEN_CONTEXT.finditer(rule.clause)}
+        refuting = [by_id[t] for t in sorted(table.fires.get(rule.id, ())) if by_id[t].success]
+        excluded: set[str] = set()
+        for t in refuting:
+            held = [f for f in t.before if f.split("(")[0] in kinds]
+            if not held:
+                break
+            excluded.update(held)
+        else:
+            if not excluded:
+                continue
+            new_id = f"{rule.id}_revised"
+            head = f"fails({rule.id},T)"
+            if not rule.clause.startswith(head):
+                continue
+            clause = f"fails({new_id},T)" + rule.clause[len(head):-1] + "".join(f", not holds(T,{f})" for f in sorted(excluded)) + "."
+            seen = ", ".join(sorted(f.split("(", 1)[1][:-1] for f in excluded))
+            gloss = f"{rule.gloss} (revised: except {seen}, where it was seen to succeed)" if rule.gloss else f"revised: except {seen}"
+            out.append(Rule(id=new_id, clause=clause, kind="fail", gloss=gloss, provenance=Provenance(learner="revision", source=(rule.id,))))
+    defined = [(name, int(arity)) for r in prior.rules if r.kind == "aux" for name, arity in [r.id.rsplit("/", 1)]]
+    kept = []
+    for rule in out:
+        try:
+            gated = gate_text(rule.clause + "\n", f"<revision {rule.id}>", extra_defined=defined).rules[0]
+        except RuleFileError as exc:
+            log.info("revision %s rejected by the gate: %s", rule.id, exc)
+            continue
+        kept.append(rule.model_copy(update={"clause": gated.clause}))
+    return kept
+
+
+_OPEN_CONTEXT = re.compile(r"holds\(T,(?P<kind>facing|on)\([A-Z][A-Za-z0-9_]*\)\)")
 _USES = re.compile(r"^effect\(r_[a-z0-9_]+,T,lost\((?P<item>[a-z0-9_]+),(?P<k>[0-9]+)\)\) :- occurs\(T,(?P<action>[a-z_]+\([a-z0-9_]+\))\), not failed\(T\)\.$")
 _NEEDS = re.compile(r"^fails\(r_[a-z0-9_]+,T\) :- occurs\(T,(?P<action>[a-z_]+\([a-z0-9_]+\))\), count\(T,(?P<item>[a-z0-9_]+),N\), N < (?P<k>[0-9]+)\.$")
 
@@ -176,6 +220,7 @@ class Aligner:
         # 3. prior rules no transition contradicts
         prior_report = check([self.prior], buffer, explain=False)
         survivors = _surviving(self.prior, prior_report)
+        survivors += _revisions(self.prior, {r.id for r in self.prior.rules} - {r.id for r in survivors}, buffer)
         survivor_set = RuleSet(header=self.header, rules=tuple(survivors))
         base = fire_table(survivor_set, buffer)
 

@@ -86,6 +86,10 @@ FRONTIER_STEPS = 8
 CHASE = 6
 """Creatures farther than this many moves are not chased: they move while the player walks."""
 COOLDOWN = 40
+NOVEL_OUTCOME = 4.0
+"""A probe whose outcome here, by the world's rules, is one the run has not yet recorded for that
+action weighs this many times more (so that a drink seen only to succeed is also tried without
+what it needs, and a collect seen only to fail is tried once the tool is held)."""
 """Steps during which a target a navigation failed to reach is not chosen again."""
 SWORDS = ("wood_sword", "stone_sword", "iron_sword")
 EVADE = "evade"
@@ -473,8 +477,30 @@ class Explorer:
         if "plant" in known or "ripe_plant" in known:
             options.append(("eat(plant)", 0.4))
         options.append(("sleep", 0.25))
-        weights = [w / (1 + self.seen[(a, True)] + self.seen[(a, False)]) ** 0.5 for a, w in options]
+        weights = [w * self._novelty(a) / (1 + self.seen[(a, True)] + self.seen[(a, False)]) ** 0.5 for a, w in options]
         return self.rng.choices([a for a, _ in options], weights=weights)[0]
+
+    def _novelty(self, action: str) -> float:
+        expected = self._expected(action)
+        return NOVEL_OUTCOME if expected is not None and not self.seen[(action, expected)] else 1.0
+
+    def _expected(self, action: str) -> bool | None:
+        """Whether ``action`` would succeed from here by what the world asks of the inventory and
+        the stations nearby (None for actions whose outcome turns on more than that)."""
+        kind, target = action.split("(")[0], _target_of(action)
+        if kind in ("collect", "drink"):
+            rule = self.world.collect.get(target)
+            return rule is not None and all(self._have(i) >= n for i, n in rule.require.items())
+        if kind == "place":
+            rule = self.world.place.get(target)
+            return rule is not None and all(self._have(i) >= n for i, n in rule.uses.items())
+        if kind == "make":
+            rule = self.world.make.get(target)
+            if rule is None:
+                return False
+            near = set(self.env.engine.world.nearby(self.env.player.pos, 1)[0])
+            return all(s in near for s in rule.nearby) and all(self._have(i) >= n for i, n in rule.uses.items())
+        return None
 
     # ------------------------------------------------------------------ goals through the tech tree
 

@@ -332,9 +332,10 @@ class Skills:
         return self.env.engine.daylight < state_facts.NIGHT_BELOW
 
     def _open(self, cell) -> bool:
-        """A cell a creature could come from: ground creatures walk on, not held by a plant."""
+        """A cell a creature could come from: ground creatures walk on (the world's, which the
+        player's beliefs about its own footing need not match), not held by a plant."""
         material, obj = self.env.engine.world[cell]
-        return material in self.scene.beliefs.walkable and getattr(obj, "semantic_kind", None) not in ("plant", "ripe_plant")
+        return material in self.env.world.walkable and getattr(obj, "semantic_kind", None) not in ("plant", "ripe_plant")
 
     def _open_sides(self, at=None) -> list[str]:
         x, y = at or self.scene.pos
@@ -369,6 +370,8 @@ class Skills:
         """Place stones on open sides: the one faced, and any whose opposite side lets the player
         step out and back to face it."""
         opposite = {"left": "right", "right": "left", "up": "down", "down": "up"}
+        if "stone" in self.env.world.walkable:
+            return  # creatures walk over stone here: a wall of it keeps nothing out
         for _ in range(4):
             if self.env.done or self._left() <= 0 or self.env.player.inventory["stone"] <= 0:
                 return

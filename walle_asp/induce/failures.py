@@ -116,25 +116,42 @@ def drifting_items(transitions: Sequence[Transition], bias: ModeBias) -> set[str
     return out
 
 
-def _weight(literals: Sequence[Literal], consumed: dict[str, int], spent: frozenset[str] = frozenset()) -> int:
+@dataclass(frozen=True)
+class ItemRoles:
+    """What the transitions show items to be: ``spent``, used up by some action (resources);
+    ``tools``, made by an action that used up other items and never used up themselves."""
+
+    spent: frozenset[str] = frozenset()
+    tools: frozenset[str] = frozenset()
+
+
+def item_roles(transitions: Sequence[Transition], bias: ModeBias, drifting: set[str] = frozenset()) -> ItemRoles:
+    spent, made = set(), set()
+    for t in transitions:
+        if t.success and not t.stochastic and t.after and t.action_name not in bias.passive_actions:
+            before, after = view_of(t), view_of(Transition(id="after", before=t.after, action=t.action, success=True))
+            lost = {i for i, c in before.counts.items() if after.counts.get(i, 0) < c} - set(drifting)
+            spent |= lost
+            if lost:
+                made.update(i for i, c in after.counts.items() if c > before.counts.get(i, 0))
+    return ItemRoles(frozenset(spent), frozenset(made - spent - set(drifting)))
+
+
+def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRoles = ItemRoles(), suspects: bool = False, weak: tuple[str, ...] = ()) -> int:
     """The size selection minimises: three per literal, plus one unless every literal is a count the
     action is seen to use up (an action that uses two diamonds cannot succeed with fewer: of the
     rules that explain the same failures, that one is the safe guess), plus one when the rule asks
     for a resource (an item some action uses up) that this action does not use: of a pickaxe and a
-    diamond that were held alike, the durable tool is the likelier requirement."""
+    diamond that were held alike, the durable tool is the likelier requirement; plus one when it asks
+    for an item not used up by this action that is no tool (a raw material, as likely to have been
+    held by chance as needed); plus one when it reads a ``weak`` fluent. A conjunction of
+    ``suspects`` (see :func:`_specific_where_ambiguous`) names one cause the data cannot single out
+    and weighs as one literal."""
     entailed = all(lit.family == "lacks" and consumed.get(lit.subject) == lit.k for lit in literals)
-    unused_resource = any(lit.family == "lacks" and lit.subject in spent and lit.subject not in consumed for lit in literals)
-    return 3 * len(literals) + (0 if literals and entailed else 1) + (1 if unused_resource else 0)
-
-
-def spent_items(transitions: Sequence[Transition], bias: ModeBias) -> frozenset[str]:
-    """Items some successful action (not a passive one) used up: resources, not durable tools."""
-    out = set()
-    for t in transitions:
-        if t.success and not t.stochastic and t.after and t.action_name not in bias.passive_actions:
-            before, after = view_of(t), view_of(Transition(id="after", before=t.after, action=t.action, success=True))
-            out.update(i for i, c in before.counts.items() if after.counts.get(i, 0) < c)
-    return frozenset(out)
+    unused_resource = any(lit.family == "lacks" and lit.subject in roles.spent and lit.subject not in consumed for lit in literals)
+    raw = any(lit.family == "lacks" and lit.subject not in roles.tools and lit.subject not in consumed for lit in literals)
+    reads_weak = any(lit.family in ("holds", "absent") and lit.subject.split("(")[0] in weak for lit in literals)
+    return 3 * (1 if suspects and literals else len(literals)) + (0 if literals and entailed else 1) + unused_resource + raw + reads_weak
 
 
 def _consumed(views: Sequence[StateView], transitions: Sequence[Transition], idx: Sequence[int]) -> dict[str, int]:
@@ -153,11 +170,13 @@ def _consumed(views: Sequence[StateView], transitions: Sequence[Transition], idx
     return {item: next(iter(ds)) for item, ds in amounts.items() if len(ds) == 1}
 
 
-def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: dict[str, int], bias: ModeBias) -> list[tuple[tuple[Literal, ...], int]]:
+def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: dict[str, int], bias: ModeBias, roles: ItemRoles = ItemRoles()) -> list[tuple[tuple[Literal, ...], int, bool]]:
     """One-literal bodies; where several explain exactly the same few failures (fewer than
     ``decisive_support``) and no success tells them apart by what it used up, their conjunction
     instead: the data cannot tell which one is the cause, and the most specific rule claims
-    failure only where every suspect is present."""
+    failure only where every suspect is present. Where some suspects are a missing tool (else a
+    missing item no action used up), the conjunction is of those alone: a missing tool is the
+    likelier cause than a missing resource or what happened to be nearby."""
     by_cover: dict[int, list[Literal]] = defaultdict(list)
     for lit in alone:
         by_cover[cover[lit][0]].append(lit)
@@ -165,10 +184,12 @@ def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: d
     for pos, group in by_cover.items():
         entailed = any(lit.family == "lacks" and consumed.get(lit.subject) == lit.k for lit in group)
         if len(group) > 1 and pos.bit_count() < bias.decisive_support and not entailed:
+            lacking = [lit for lit in group if lit.family == "lacks"]
+            group = [lit for lit in lacking if lit.subject in roles.tools] or [lit for lit in lacking if lit.subject not in roles.spent] or group
             group = sorted(group, key=lambda lit: lit.sort_key)[: bias.max_specific_literals]
-            out.append((tuple(group), pos))
+            out.append((tuple(group), pos, True))
         else:
-            out.extend(((lit,), pos) for lit in group)
+            out.extend(((lit,), pos, False) for lit in group)
     return out
 
 
@@ -183,7 +204,7 @@ def failure_candidates(
     views = [view_of(t) for t in transitions]
     items = sorted({i for v in views for i in v.counts})
     drifting = drifting_items(transitions, bias)
-    spent = spent_items(transitions, bias) - drifting
+    roles = item_roles(transitions, bias, drifting)
     by_action: dict[str, list[int]] = defaultdict(list)
     for i, t in enumerate(transitions):
         by_action[t.action].append(i)
@@ -199,11 +220,11 @@ def failure_candidates(
             continue
         fail_mask = sum(1 << p for p in fail_pos)
         ok_mask = sum(1 << p for p, i in enumerate(idx) if transitions[i].success)
-        found: list[tuple[tuple[Literal, ...], int]] = []
+        found: list[tuple[tuple[Literal, ...], int, bool]] = []
         if ok_mask == 0:
             if len(fail_pos) < bias.min_unexplained:
                 continue
-            found.append(((), fail_mask))
+            found.append(((), fail_mask, False))
         lits = candidate_literals(views, [idx[p] for p in fail_pos], bias, items, drifting)
         cover = {}
         for lit in lits:
@@ -217,7 +238,7 @@ def failure_candidates(
             return p >= bias.min_support and p >= min_precision * (p + n)
 
         alone = [lit for lit in lits if precise(*cover[lit])]
-        found.extend(_specific_where_ambiguous(alone, cover, consumed, bias))
+        found.extend(_specific_where_ambiguous(alone, cover, consumed, bias, roles))
         if bias.max_literals >= 2 and ok_mask:
             rest = [lit for lit in lits if lit not in set(alone) and cover[lit][1]]
             rest.sort(key=lambda lit: (-cover[lit][0].bit_count(), lit.sort_key))
@@ -229,10 +250,10 @@ def failure_candidates(
                         continue
                     pos, neg = pa & cover[b][0], na & cover[b][1]
                     if pos and precise(pos, neg):
-                        found.append((tuple(sorted((a, b), key=lambda lit: lit.sort_key)), pos))
-        found.sort(key=lambda f: (-f[1].bit_count(), _weight(f[0], consumed, spent), [lit.sort_key for lit in f[0]]))
+                        found.append((tuple(sorted((a, b), key=lambda lit: lit.sort_key)), pos, False))
+        found.sort(key=lambda f: (-f[1].bit_count(), _weight(f[0], consumed, roles, f[2], bias.weak_fluent_names), [lit.sort_key for lit in f[0]]))
         argument = _argument(action) if bias.lift else None
-        for literals, pos in found[: bias.max_candidates_per_action]:
+        for literals, pos, suspects in found[: bias.max_candidates_per_action]:
             variants = [None]
             if argument is not None and literals and any(lit.mentions(argument) for lit in literals):
                 variants.append(argument)
@@ -248,5 +269,5 @@ def failure_candidates(
                     gloss=_gloss(action, literals, lift),
                     provenance=Provenance(learner=learner, support=pos.bit_count()),
                 )
-                out.append(Candidate(rule, _weight(literals, consumed, spent), pos.bit_count()))
+                out.append(Candidate(rule, _weight(literals, consumed, roles, suspects, bias.weak_fluent_names), pos.bit_count()))
     return out
