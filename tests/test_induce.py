@@ -150,3 +150,13 @@ def test_what_the_map_happens_to_show_weighs_more_than_a_missing_tool():
     assert tool.size < map_fact.size
     plain = {c.rule.id: c for c in failure_candidates(tree + [MAKE_PICKAXE], ModeBias(weak_fluent_names=()), actions=["collect(tree)"])}
     assert plain["r_collect_tree_no_reachable_coal"].size == tool.size
+
+
+def test_an_action_failed_once_and_never_seen_to_work_waits_for_a_missing_tool():
+    make_sword = T(22, ["has(wood,2)", "near(table)"], "make(wood_sword)", True, ["has(wood,1)", "has(wood_sword,1)", "near(table)"])
+    coal = [T(1, ["has(wood_pickaxe,1)", "has(stone,3)"], "collect(coal)", False)]
+    cands = failure_candidates(coal + [MAKE_PICKAXE, make_sword], actions=["collect(coal)"])
+    assert [c.rule.id for c in cands] == ["r_collect_coal_lacks_wood_sword_1"]
+    # with no tool missing there is nothing to suspect, and one failure condemns nothing
+    armed = [coal[0].model_copy(update={"before": ("has(wood_pickaxe,1)", "has(wood_sword,1)")})]
+    assert failure_candidates(armed + [MAKE_PICKAXE, make_sword], actions=["collect(coal)"]) == []

@@ -84,3 +84,23 @@ def test_an_action_that_only_ever_failed_is_tried_again_once_more_is_held():
     assert run._retry(richer) == []  # one try per richer state
     run._note_outcome(Transition(id="t9", before=["has(coal,5)"], action="place(table)", success=True))
     assert run._retry(["has(coal,9)"]) == []
+
+
+def test_an_action_that_only_ever_failed_sets_a_richer_stock_and_is_retried_where_it_can_be_done():
+    from walle_asp.agents.planner import Planner, View
+    from walle_asp.records import Transition
+
+    run = AgentRun(AgentSpec(kind="walle"), "default", steps=50, seed=0)
+    planner = run._proposer()
+    poor = ["has(coal,1)", "has(wood,2)", "has(wood_pickaxe,1)", "has(health,9)", "facing(grass)"]
+    run._note_outcome(Transition(id="t1", before=poor, action="place(table)", success=False))
+    # one more of each collected item it was tried with; not of a tool, nor of a vital
+    stock = run._stock_for_retries(planner)
+    assert stock == {"coal": 2, "wood": 3}
+    planner.stock = stock
+    assert "have(coal,2)" in planner.goals(View.of(poor), set()) and "have(wood,3)" in planner.goals(View.of(poor), set())
+    richer = ["has(coal,2)", "has(wood,2)", "has(health,9)"]
+    assert run._achievement_retry(richer + ["facing(tree)"], planner) is None  # a table cannot go on a tree
+    assert run._achievement_retry(richer + ["facing(grass)"], planner) == "place(table)"
+    assert run._achievement_retry(richer + ["facing(grass)"], planner) is None  # once per richer state
+    assert isinstance(planner, Planner)

@@ -52,8 +52,8 @@ PURSUE = 0.65
 CAMPAIGN_PURSUE = 0.9
 """The same share while the run has not yet seen a make (or a place) succeed."""
 UNSEEN_SUCCESS = 2.0
-"""The weight of a goal to collect a material never yet collected (a drawn make, place or item
-goal weighs 1 at most)."""
+"""The weight of a goal whose action was seen to fail and never to succeed: collecting a material,
+making or placing a thing (any other drawn goal weighs 1 at most)."""
 GOAL_PATIENCE = 40
 """Choices spent on one drawn goal before another is drawn (campaign goals are kept)."""
 RECONSIDER = 10
@@ -556,8 +556,10 @@ class Explorer:
         goals += [("item", i, 1) for i in sorted({i for r in self.world.collect.values() for i in r.receive if i != "drink"})]
         weights = []
         for goal in goals:
-            done = self.seen[(f"{goal[0]}({goal[1]})", True)] if goal[0] != "item" else 0
-            weights.append(1.0 / (1 + done))
+            action = f"{goal[0]}({goal[1]})"
+            done = self.seen[(action, True)] if goal[0] != "item" else 0
+            failed_only = goal[0] != "item" and not done and self.seen[(action, False)]
+            weights.append(UNSEEN_SUCCESS if failed_only else 1.0 / (1 + done))
         for material in self._never_collected():
             goals.append(("collect", material))
             weights.append(UNSEEN_SUCCESS)

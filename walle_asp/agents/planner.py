@@ -83,6 +83,8 @@ class Planner:
     """The world model's knowledge graph, when there is one: asked what produces an item when no
     way the planner believes in works."""
     asked: set[str] = field(default_factory=set)
+    stock: dict[str, int] = field(default_factory=dict)
+    """Items to hold at least so many of, besides the achievements' own needs (an experiment's)."""
 
     def observe(self, action: str, success: bool, gained: Iterable[str]) -> None:
         """Count, per producer believed in, how often doing it gave the item: a producer that keeps
@@ -134,6 +136,7 @@ class Planner:
                 out.append(f"do(eat({what}))")
         if view.count("stone") < SHELTER_STONES:
             out.append(f"have(stone,{SHELTER_STONES})")
+        out.extend(f"have({item},{n})" for item, n in sorted(self.stock.items()) if view.count(item) < n)
         return out
 
     def _survival(self, view: View) -> Step | None:

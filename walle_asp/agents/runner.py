@@ -24,6 +24,7 @@ import random
 import time
 from collections import Counter
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -261,12 +262,17 @@ class AgentRun:
             now = self.env.step_count
             blocked = {a for a, until in blocked_until.items() if until > now}
             health = _count(facts, "health")
+            curious = self.aligner is not None and self.spec.experiments and learning and health >= SAFE_HEALTH
+            if isinstance(planner, Planner):
+                planner.stock = self._stock_for_retries(planner) if curious else {}
+            retry = self._achievement_retry(facts, planner) if curious else None
             decision = mpc.decide(facts, self.env.engine.unlocked, blocked, hurt=health < last_health)
+            if retry is not None and not decision.goal.startswith("survive"):
+                decision = replace(decision, action=retry, goal=f"experiment: {retry} again, with more", predicted_ok=None)
             last_health = health
             predicted_failures += len(decision.feedback)
             action = decision.action
             if action == EXPLORE:
-                curious = self.aligner is not None and self.spec.experiments and learning and health >= SAFE_HEALTH
                 action = self._experiment(facts, rng, blocked) if curious else None
                 if action is None:
                     self._explore(rng, decision.seek)
@@ -363,6 +369,30 @@ class AgentRun:
                 out.append(action)
         return out
 
+    def _stock_for_retries(self, planner: Planner) -> dict[str, int]:
+        """For each place or make that has only ever failed: one more of every collected item than
+        it was ever tried with, so that "it always fails" is put to a richer test (a table that
+        costs four coal is not found by trying it with the one coal a player happens to hold)."""
+        out: dict[str, int] = {}
+        for action, richest in self.richest_failure.items():
+            if not action.startswith(("place(", "make(")):
+                continue
+            for item, n in richest.items():
+                if n > 0 and any(a.startswith(("collect(", "drink(")) for a in planner.book.produces.get(item, {})):
+                    out[item] = max(out.get(item, 0), min(n + 1, STOCK_CAP))
+        return out
+
+    def _achievement_retry(self, facts: Sequence[str], planner: Planner) -> str | None:
+        """A place or make due for its retry (see :meth:`_retry`), where it can be done right here."""
+        facing = View.of(facts).facing
+        for action in self._retry(facts):
+            if action.startswith("make(") or (action.startswith("place(") and facing in planner.placeable):
+                richest = self.richest_failure[action]
+                for item, n in _holdings(facts).items():
+                    richest[item] = max(richest[item], n)
+                return action
+        return None
+
     def _experiment(self, facts: list[str], rng: random.Random, blocked: set[str]) -> str | None:
         """An action on a reachable material that has not been tried in this run, or one that has
         only ever failed and may not now (see :meth:`_retry`)."""
@@ -420,6 +450,8 @@ class AgentRun:
                 break
 
 
+STOCK_CAP = 9
+"""Crafter's inventory limit: no stock target above it."""
 RETRIED = ("place", "make", "collect", "drink")
 """Kinds of action an experiment tries again after it has only ever failed."""
 

@@ -7,7 +7,8 @@ true in at least ``min_support`` failures and its precision on this action's tra
 it is true in over all transitions it is true in) is at least ``min_precision``. An action that
 never succeeded gets the empty body too, once it has failed ``min_unexplained`` times: the data
 cannot tell its cause, and the most general rule is the one later evidence will refute (before
-that, it gets no rule: one failure is too little to condemn an action for good). Literals with the same coverage are merged into one:
+that, one failure is too little to condemn an action for good: it gets only the conjunction of the
+tools missing at every failure, "it fails until one of these is held"). Literals with the same coverage are merged into one:
 for ``lacks`` the amount every success of the action used up when that is among them (a table
 that costs two diamonds needs two), else the most conservative (the smallest ``k`` of a ``lacks``,
 the largest of a ``holds_at_least``), so that a rule claims as little unseen ground as the data
@@ -193,6 +194,44 @@ def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: d
     return out
 
 
+def _enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, drifting, roles, min_precision) -> list[tuple[tuple[Literal, ...], int, bool]]:
+    """Bodies of one and two literals from the mode bias that explain failures of one action."""
+    found: list[tuple[tuple[Literal, ...], int, bool]] = []
+    lits = candidate_literals(views, [idx[p] for p in fail_pos], bias, items, drifting)
+    cover = {}
+    for lit in lits:
+        bits = _bits(views, lit, idx)
+        cover[lit] = (bits & fail_mask, bits & ok_mask)
+    lits = [lit for lit in _merge_equal(lits, cover, consumed) if cover[lit][0].bit_count() >= bias.min_support]
+
+    def precise(pos: int, neg: int) -> bool:
+        p, n = pos.bit_count(), neg.bit_count()
+        return p >= bias.min_support and p >= min_precision * (p + n)
+
+    alone = [lit for lit in lits if precise(*cover[lit])]
+    found.extend(_specific_where_ambiguous(alone, cover, consumed, bias, roles))
+    if bias.max_literals >= 2 and ok_mask:
+        rest = [lit for lit in lits if lit not in set(alone) and cover[lit][1]]
+        rest.sort(key=lambda lit: (-cover[lit][0].bit_count(), lit.sort_key))
+        rest = rest[:150]
+        for a_i, a in enumerate(rest):
+            pa, na = cover[a]
+            for b in rest[a_i + 1 :]:
+                if a.subject == b.subject and a.family in ("lacks", "holds_at_least") and b.family in ("lacks", "holds_at_least"):
+                    continue
+                pos, neg = pa & cover[b][0], na & cover[b][1]
+                if pos and precise(pos, neg):
+                    found.append((tuple(sorted((a, b), key=lambda lit: lit.sort_key)), pos, False))
+    return found
+
+
+def _missing_tools(views, fail_idx, fail_mask, roles: ItemRoles, bias: ModeBias) -> list[tuple[tuple[Literal, ...], int, bool]]:
+    """An action never seen to succeed, failed too few times to be condemned outright: the tools
+    missing at every failure, as one conjunction of suspects (it fails until one of them is held)."""
+    missing = [Literal("lacks", tool, 1) for tool in sorted(roles.tools) if all(views[i].counts.get(tool, 0) < 1 for i in fail_idx)]
+    return [(tuple(missing[: bias.max_specific_literals]), fail_mask, True)] if missing else []
+
+
 def failure_candidates(
     transitions: Sequence[Transition],
     bias: ModeBias = ModeBias(),
@@ -221,36 +260,13 @@ def failure_candidates(
         fail_mask = sum(1 << p for p in fail_pos)
         ok_mask = sum(1 << p for p, i in enumerate(idx) if transitions[i].success)
         found: list[tuple[tuple[Literal, ...], int, bool]] = []
-        if ok_mask == 0:
-            if len(fail_pos) < bias.min_unexplained:
-                continue
-            found.append(((), fail_mask, False))
-        lits = candidate_literals(views, [idx[p] for p in fail_pos], bias, items, drifting)
-        cover = {}
-        for lit in lits:
-            bits = _bits(views, lit, idx)
-            cover[lit] = (bits & fail_mask, bits & ok_mask)
         consumed = _consumed(views, transitions, idx)
-        lits = [lit for lit in _merge_equal(lits, cover, consumed) if cover[lit][0].bit_count() >= bias.min_support]
-
-        def precise(pos: int, neg: int) -> bool:
-            p, n = pos.bit_count(), neg.bit_count()
-            return p >= bias.min_support and p >= min_precision * (p + n)
-
-        alone = [lit for lit in lits if precise(*cover[lit])]
-        found.extend(_specific_where_ambiguous(alone, cover, consumed, bias, roles))
-        if bias.max_literals >= 2 and ok_mask:
-            rest = [lit for lit in lits if lit not in set(alone) and cover[lit][1]]
-            rest.sort(key=lambda lit: (-cover[lit][0].bit_count(), lit.sort_key))
-            rest = rest[:150]
-            for a_i, a in enumerate(rest):
-                pa, na = cover[a]
-                for b in rest[a_i + 1 :]:
-                    if a.subject == b.subject and a.family in ("lacks", "holds_at_least") and b.family in ("lacks", "holds_at_least"):
-                        continue
-                    pos, neg = pa & cover[b][0], na & cover[b][1]
-                    if pos and precise(pos, neg):
-                        found.append((tuple(sorted((a, b), key=lambda lit: lit.sort_key)), pos, False))
+        if ok_mask == 0 and len(fail_pos) < bias.min_unexplained:
+            found = _missing_tools(views, [idx[p] for p in fail_pos], fail_mask, roles, bias)
+        else:
+            if ok_mask == 0:
+                found.append(((), fail_mask, False))
+            found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, drifting, roles, min_precision))
         found.sort(key=lambda f: (-f[1].bit_count(), _weight(f[0], consumed, roles, f[2], bias.weak_fluent_names), [lit.sort_key for lit in f[0]]))
         argument = _argument(action) if bias.lift else None
         for literals, pos, suspects in found[: bias.max_candidates_per_action]:
