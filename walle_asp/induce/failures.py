@@ -124,6 +124,8 @@ class ItemRoles:
 
     spent: frozenset[str] = frozenset()
     tools: frozenset[str] = frozenset()
+    drifting: frozenset[str] = frozenset()
+    """Items whose count changes while the player only walks (vitals)."""
 
 
 def item_roles(transitions: Sequence[Transition], bias: ModeBias, drifting: set[str] = frozenset()) -> ItemRoles:
@@ -135,7 +137,7 @@ def item_roles(transitions: Sequence[Transition], bias: ModeBias, drifting: set[
             spent |= lost
             if lost:
                 made.update(i for i, c in after.counts.items() if c > before.counts.get(i, 0))
-    return ItemRoles(frozenset(spent), frozenset(made - spent - set(drifting)))
+    return ItemRoles(frozenset(spent), frozenset(made - spent - set(drifting)), frozenset(drifting))
 
 
 def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRoles = ItemRoles(), suspects: bool = False, weak: tuple[str, ...] = ()) -> int:
@@ -145,14 +147,16 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     for a resource (an item some action uses up) that this action does not use: of a pickaxe and a
     diamond that were held alike, the durable tool is the likelier requirement; plus one when it asks
     for an item not used up by this action that is no tool (a raw material, as likely to have been
-    held by chance as needed); plus one when it reads a ``weak`` fluent. A conjunction of
+    held by chance as needed); plus one when it reads a ``weak`` fluent, two when it reads the count of
+    a drifting item (a vital's level explains failures by coincidence). A conjunction of
     ``suspects`` (see :func:`_specific_where_ambiguous`) names one cause the data cannot single out
     and weighs as one literal."""
     entailed = all(lit.family == "lacks" and consumed.get(lit.subject) == lit.k for lit in literals)
     unused_resource = any(lit.family == "lacks" and lit.subject in roles.spent and lit.subject not in consumed for lit in literals)
     raw = any(lit.family == "lacks" and lit.subject not in roles.tools and lit.subject not in consumed for lit in literals)
     reads_weak = any(lit.family in ("holds", "absent") and lit.subject.split("(")[0] in weak for lit in literals)
-    return 3 * (1 if suspects and literals else len(literals)) + (0 if literals and entailed else 1) + unused_resource + raw + reads_weak
+    vital = 2 * any(lit.family in ("lacks", "holds_at_least") and lit.subject in roles.drifting for lit in literals)
+    return 3 * (1 if suspects and literals else len(literals)) + (0 if literals and entailed else 1) + unused_resource + raw + reads_weak + vital
 
 
 def _consumed(views: Sequence[StateView], transitions: Sequence[Transition], idx: Sequence[int]) -> dict[str, int]:
