@@ -170,3 +170,17 @@ def test_beliefs_are_the_callers():
     common.observe(env)
     assert len(common.plan("tree").moves) == 4, "around the water: up, right, right, then turn down"
     assert common.plan("lava") is None
+
+
+def test_go_to_fights_aside_a_creature_that_alone_blocks_the_way():
+    env, skills = _skills(ground="sand", radius=5, vitals=9)
+    for offset in ((-1, 0), (0, -1), (0, 1), (1, -1), (1, 1), (2, -1), (2, 1)):
+        put(env, offset, "stone")
+    put(env, (3, 0), "table")
+    skills.scene.observe(env)
+    assert skills.state().count("reachable(table)") == 1
+    zombie = spawn(env, "zombie", (1, 0))  # steps in once the way was planned: it will not move off
+    t = skills.run("go_to(table)").transition
+    assert t.success, t.feedback
+    assert zombie not in env.engine.world.objects
+    assert "facing(table)" in t.after

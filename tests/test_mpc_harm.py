@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from walle_asp.agents.mpc import MPC
 from walle_asp.agents.planner import EXPLORE, Step
-from walle_asp.agents.runner import SUDDEN_LOSS, AgentRun, AgentSpec
+from walle_asp.agents.runner import STOCK_ROUNDS, SUDDEN_LOSS, AgentRun, AgentSpec
 from walle_asp.rulefile import gate_text
 from walle_asp.worldmodel import WorldModel
 
@@ -99,8 +99,12 @@ def test_an_action_that_only_ever_failed_sets_a_richer_stock_and_is_retried_wher
     assert stock == {"coal": 2, "wood": 3}
     planner.stock = stock
     assert "have(coal,2)" in planner.goals(View.of(poor), set()) and "have(wood,3)" in planner.goals(View.of(poor), set())
-    richer = ["has(coal,2)", "has(wood,2)", "has(health,9)"]
+    assert run._achievement_retry(["has(coal,2)", "has(wood,2)", "facing(grass)"], planner) is None  # stock not complete
+    richer = ["has(coal,2)", "has(wood,3)", "has(health,9)"]
     assert run._achievement_retry(richer + ["facing(tree)"], planner) is None  # a table cannot go on a tree
     assert run._achievement_retry(richer + ["facing(grass)"], planner) == "place(table)"
     assert run._achievement_retry(richer + ["facing(grass)"], planner) is None  # once per richer state
+    assert run._stock_for_retries(planner) == {"coal": 3, "wood": 4}
+    run.stock_rounds["place(table)"] = STOCK_ROUNDS
+    assert run._stock_for_retries(planner) == {}  # given up after STOCK_ROUNDS richer tries
     assert isinstance(planner, Planner)

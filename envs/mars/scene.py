@@ -275,6 +275,14 @@ class Scene:
         positions.append(stand if via_turn else (x, y))
         return Plan(target, moves, goal, tuple(positions))
 
+    def plan_through_creatures(self, target: str) -> Plan | None:
+        """:meth:`plan` as if no creature stood anywhere (creatures move, or can be fought aside)."""
+        visible, self.visible = self.visible, {}
+        try:
+            return self.plan(target)
+        finally:
+            self.visible = visible
+
     def path_to(self, cell: tuple[int, int]) -> tuple[str, ...] | None:
         """Moves that walk to ``cell`` over enterable cells (None if it cannot be reached)."""
         dist = self.distances()

@@ -57,7 +57,9 @@ UNDER_ATTACK = 2
 """Health lost on the way that makes navigation stop, so that whoever drives it can fight back."""
 NOOK_RADIUS = 12
 MORNING_WAIT = 60
-MAX_WAITS = 3
+MAX_WAITS = 8
+MAX_PUSHES = 2
+"""Creatures a navigation fights aside when they stand in its way and will not move."""
 CREATURES = ("cow", "zombie", "skeleton")
 EATABLE_TARGETS = CREATURES + ("plant",)
 
@@ -442,7 +444,7 @@ class Skills:
             reason = "nothing of that kind is known" if target not in self.scene.known else "not reachable over the map seen so far"
             return _Nav(False, reason, False)
         limit = min(self._left() - keep, 3 * len(plan.moves) + 20)
-        used = waits = 0
+        used = waits = pushes = 0
         health = self.env.player.health
         while True:
             if self.stop_when_hurt and self.env.player.health <= health - UNDER_ATTACK:
@@ -460,12 +462,34 @@ class Skills:
                     waits += 1
                     plan = self.scene.plan(target)
                     continue
+                blocker = self._blocker(target)
+                if blocker is not None and pushes < MAX_PUSHES:
+                    pushes += 1
+                    start = self.env.step_count
+                    self._fight(blocker)  # it would not move: fight it aside
+                    used += self.env.step_count - start
+                    plan = self.scene.plan(target)
+                    continue
                 return _Nav(False, f"no path left after {used} moves", True)
             info = self.primitive(f"move_{plan.moves[0]}")
             used += 1
             if info["outcome"].kind == "asleep":
                 return _Nav(False, "I am sleeping", used > 1)
             plan = self.scene.plan(target)
+
+
+    def _blocker(self, target: str) -> str | None:
+        """The direction of a creature next to the player that alone stands in the way to
+        ``target``, when fighting it costs no health (a creature whose killing hurts is left be)."""
+        plan = self.scene.plan_through_creatures(target)
+        if plan is None or not plan.moves:
+            return None
+        obj = self.env.engine.world[self._cell(plan.moves[0])][1]
+        kind = getattr(obj, "semantic_kind", None)
+        spec = self.env.world.npc_objects.get(kind)
+        if kind not in CREATURES or spec is None or (spec.eatable and spec.eat_health_damage_func < 0):
+            return None
+        return plan.moves[0]
 
 
 def _parse_action(action: str) -> tuple[str, str | None]:

@@ -176,6 +176,7 @@ class AgentRun:
         self.tried: set[str] = set()
         self.succeeded: set[str] = set()
         self.richest_failure: dict[str, Counter] = {}
+        self.stock_rounds: Counter = Counter()
         """Per action that never succeeded: the most of each item held at any of its failures."""
         self.learn_seconds = 0.0
         self.seen_near: dict[str, Counter] = {}
@@ -369,24 +370,37 @@ class AgentRun:
                 out.append(action)
         return out
 
+    def _stock_targets(self, action: str, planner: Planner) -> dict[str, int]:
+        richest = self.richest_failure.get(action, Counter())
+        return {
+            item: min(n + 1, STOCK_CAP)
+            for item, n in richest.items()
+            if n > 0 and any(a.startswith(("collect(", "drink(")) for a in planner.book.produces.get(item, {}))
+        }
+
+    def _stocking(self) -> list[str]:
+        return [a for a in sorted(self.richest_failure) if a.startswith(("place(", "make(")) and self.stock_rounds[a] < STOCK_ROUNDS]
+
     def _stock_for_retries(self, planner: Planner) -> dict[str, int]:
-        """For each place or make that has only ever failed: one more of every collected item than
-        it was ever tried with, so that "it always fails" is put to a richer test (a table that
-        costs four coal is not found by trying it with the one coal a player happens to hold)."""
+        """For each place or make that has only ever failed (at most STOCK_ROUNDS times over): one
+        more of every collected item than it was ever tried with, so that "it always fails" is put
+        to a richer test (a table that costs four coal is not found by trying it with the one coal
+        a player happens to hold)."""
         out: dict[str, int] = {}
-        for action, richest in self.richest_failure.items():
-            if not action.startswith(("place(", "make(")):
-                continue
-            for item, n in richest.items():
-                if n > 0 and any(a.startswith(("collect(", "drink(")) for a in planner.book.produces.get(item, {})):
-                    out[item] = max(out.get(item, 0), min(n + 1, STOCK_CAP))
+        for action in self._stocking():
+            for item, n in self._stock_targets(action, planner).items():
+                out[item] = max(out.get(item, 0), n)
         return out
 
     def _achievement_retry(self, facts: Sequence[str], planner: Planner) -> str | None:
-        """A place or make due for its retry (see :meth:`_retry`), where it can be done right here."""
-        facing = View.of(facts).facing
-        for action in self._retry(facts):
-            if action.startswith("make(") or (action.startswith("place(") and facing in planner.placeable):
+        """A place or make whose stock is complete, where it can be done right here."""
+        view = View.of(facts)
+        for action in self._stocking():
+            targets = self._stock_targets(action, planner)
+            if not targets or any(view.count(item) < n for item, n in targets.items()):
+                continue
+            if action.startswith("make(") or (action.startswith("place(") and view.facing in planner.placeable):
+                self.stock_rounds[action] += 1
                 richest = self.richest_failure[action]
                 for item, n in _holdings(facts).items():
                     richest[item] = max(richest[item], n)
@@ -452,6 +466,8 @@ class AgentRun:
 
 STOCK_CAP = 9
 """Crafter's inventory limit: no stock target above it."""
+STOCK_ROUNDS = 3
+"""Richer retries of one place or make per run before its stock is given up."""
 RETRIED = ("place", "make", "collect", "drink")
 """Kinds of action an experiment tries again after it has only ever failed."""
 
