@@ -108,3 +108,16 @@ def test_an_action_that_only_ever_failed_sets_a_richer_stock_and_is_retried_wher
     run.stock_rounds["place(table)"] = STOCK_ROUNDS
     assert run._stock_for_retries(planner) == {}  # given up after STOCK_ROUNDS richer tries
     assert isinstance(planner, Planner)
+
+
+def test_a_possible_loss_weighs_by_its_chance():
+    rules = """\
+% r_tree_may_hurt: collecting a tree costs 2 health (observed after 15% of successes)
+may(r_tree_may_hurt,T,lost(health,2)) :- occurs(T,collect(tree)), not failed(T).
+% r_lava_hurts: drinking lava costs 3 health (observed after 100% of successes)
+may(r_lava_hurts,T,lost(health,3)) :- occurs(T,drink(lava)), not failed(T).
+"""
+    mpc = MPC(Scripted([]), WorldModel([gate_text(rules, "r.lp")]), rounds=3, lookahead=1)
+    facts = ["has(health,9)", "facing(tree)"]
+    assert mpc.harm(facts, "collect(tree)") is None
+    assert mpc.harm(facts, "drink(lava)") == "3 health"

@@ -14,6 +14,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
+from ..glosses import chance_of
 from ..worldmodel import Judgement, WorldModel
 from .planner import EXPLORE, Planner, Step, View
 
@@ -41,6 +42,8 @@ class MPC:
     rounds: int = 4
     lookahead: int = 1
     judge_harm: bool = True
+    _chance_of: tuple = field(default=(None, {}), init=False, repr=False)
+    """(model, rule id -> chance of each possible-effect rule), read from the glosses once a model."""
 
     def decide(self, facts: list[str], unlocked: Iterable[str], blocked: set[str], hurt: bool = False) -> Decision:
         unlocked = set(unlocked)
@@ -68,23 +71,34 @@ class MPC:
         return Decision(EXPLORE, "every proposal predicted to fail", self.rounds, feedback, predicted_ok=False)
 
     def harm(self, facts: Iterable[str], action: str) -> str | None:
-        """What ``action`` is predicted to cost (certain or possible effects) when that is too much:
+        """What ``action`` is predicted to cost (certain effects, and possible ones weighted by the
+        chance their gloss gives) when that is too much:
         HARM_HEALTH health or more, or HARM_VITAL or more of another vital that it leaves below
         VITAL_FLOOR; None when the cost is bearable."""
         if not self.judge_harm or self.model is None:
             return None
         counts = View.of(facts).counts
-        worst: dict[str, int] = {}
-        for _rule, _kind, term in self.model.effects(list(facts), action):
+        chances = self._chances()
+        worst: dict[str, float] = {}
+        for rule, kind, term in self.model.effects(list(facts), action):
             if term.startswith("lost(") and term.count(",") == 1:
                 item, n = term[5:-1].split(",")
                 if item in VITALS and n.isdigit():
-                    worst[item] = max(worst.get(item, 0), int(n))
+                    chance = chances.get(rule, 1.0) if kind == "may" else 1.0
+                    worst[item] = max(worst.get(item, 0), chance * int(n))
         for item, loss in sorted(worst.items()):
             left = counts.get(item, 0) - loss
             if (item == "health" and loss >= HARM_HEALTH) or (item != "health" and loss >= HARM_VITAL and left < VITAL_FLOOR):
-                return f"{loss} {item}"
+                return f"{loss:g} {item}"
         return None
+
+    def _chances(self) -> dict[str, float]:
+        """Each possible-effect rule's chance, from its gloss: a loss seen once in seven successes
+        weighs a seventh of it."""
+        if self._chance_of[0] is not self.model:
+            table = {r.id: p for rs in self.model.rulesets for r in rs.rules if r.kind == "may" and (p := chance_of(r.gloss)) is not None}
+            self._chance_of = (self.model, table)
+        return self._chance_of[1]
 
     def _first_failure(self, facts: list[str], step: Step, unlocked: set[str], blocked: set[str]) -> tuple[str, Judgement] | None:
         """The first action of the planner's next ``lookahead`` steps the model predicts to fail."""
