@@ -121,3 +121,37 @@ may(r_lava_hurts,T,lost(health,3)) :- occurs(T,drink(lava)), not failed(T).
     facts = ["has(health,9)", "facing(tree)"]
     assert mpc.harm(facts, "collect(tree)") is None
     assert mpc.harm(facts, "drink(lava)") == "3 health"
+
+
+def test_an_action_predicted_to_lose_what_it_is_done_for_is_turned_down():
+    rules = """\
+% r_water_dries: drinking water costs 1 drink (observed after 100% of successes)
+may(r_water_dries,T,lost(drink,1)) :- occurs(T,drink(water)), not failed(T).
+"""
+    mpc = MPC(Scripted([]), WorldModel([gate_text(rules, "r.lp")]), rounds=3, lookahead=1)
+    facts = ["has(drink,2)", "has(health,9)", "facing(water)"]
+    assert mpc.futile(facts, Step("drink(water)", 1, "survive: drink")) == "1 drink (not a gain of it)"
+    assert mpc.futile(facts, Step("drink(water)", 1, "have(drink,3)")) == "1 drink (not a gain of it)"
+    assert mpc.futile(facts, Step("drink(water)", 1, "do(place(table))")) is None
+    assert mpc.futile(facts, Step("collect(tree)", 1, "survive: drink")) is None
+    thirsty = Scripted(["drink(water)", "drink(lava)"])
+    thirsty.propose = lambda facts, unlocked, blocked=frozenset(), hurt=False: next(
+        (Step(a, 1.0, "survive: drink") for a in thirsty.actions if a not in blocked), None)
+    decision = MPC(thirsty, WorldModel([gate_text(rules, "r.lp")]), rounds=3, lookahead=1).decide(facts, set(), set())
+    assert decision.action == "drink(lava)"
+    assert decision.feedback == ["drink(water) is predicted to cost 1 drink (not a gain of it)"]
+
+
+def test_an_action_whose_known_effects_give_none_of_the_goal_item_is_turned_down():
+    rules = """\
+% r_water_hurts: drinking water costs 1 health
+effect(r_water_hurts,T,lost(health,1)) :- occurs(T,drink(water)), not failed(T).
+% r_tree_wood: collecting a tree gives 1 wood
+effect(r_tree_wood,T,gained(wood,1)) :- occurs(T,collect(tree)), not failed(T).
+"""
+    mpc = MPC(Scripted([]), WorldModel([gate_text(rules, "r.lp")]), rounds=3, lookahead=1)
+    facts = ["has(drink,2)", "has(health,9)"]
+    assert mpc.futile(facts, Step("drink(water)", 1, "survive: drink")) == "no gain of drink"
+    assert mpc.futile(facts, Step("collect(tree)", 1, "have(wood,2)")) is None
+    assert mpc.futile(facts, Step("drink(lava)", 1, "survive: drink")) is None  # nothing known of it
+    assert mpc.futile(facts, Step("attack(zombie)", 1, "survive: defend")) is None

@@ -57,7 +57,7 @@ class MPC:
                 return Decision(step.action, step.goal, round_, feedback, seek=step.seek)
             failing = self._first_failure(facts, step, unlocked, blocked | rejected)
             if failing is None:
-                harm = self.harm(facts, step.action)
+                harm = self.harm(facts, step.action) or self.futile(facts, step)
                 if harm is None:
                     return Decision(step.action, step.goal, round_, feedback, predicted_ok=True)
                 feedback.append(f"{step.action} is predicted to cost {harm}")
@@ -91,6 +91,38 @@ class MPC:
             if (item == "health" and loss >= HARM_HEALTH) or (item != "health" and loss >= HARM_VITAL and left < VITAL_FLOOR):
                 return f"{loss:g} {item}"
         return None
+
+    def futile(self, facts: Iterable[str], step: Step) -> str | None:
+        """When ``step`` is done for an item (``have(X,N)``) or for drink or food (``survive: X``)
+        and the model predicts its action to give none of X while it predicts what else the action
+        certainly does, or to lose X: why not (drinking water where water dries the player out)."""
+        goal = step.goal
+        if goal in ("survive: drink", "survive: food"):
+            item = goal[len("survive: "):]
+        elif goal.startswith("have(") and "," in goal:
+            item = goal[len("have("):goal.rindex(",")]
+        else:
+            return None
+        if self.model is None or step.action.split("(")[0] not in ("collect", "drink", "eat", "attack"):
+            return None
+        chances = self._chances()
+        lost = gained = 0.0
+        certain = False
+        for rule, kind, term in self.model.effects(list(facts), step.action):
+            chance = chances.get(rule, 1.0) if kind == "may" else 1.0
+            certain |= kind == "effect"
+            if term.startswith((f"lost({item},", f"gained({item},")):
+                n = term[term.rindex(",") + 1:-1]
+                amount = chance * (int(n) if n.isdigit() else 1)
+                if term.startswith("lost("):
+                    lost = max(lost, amount)
+                else:
+                    gained = max(gained, amount)
+        if gained > 0:
+            return None
+        if lost >= 0.5:
+            return f"{lost:g} {item} (not a gain of it)"
+        return f"no gain of {item}" if certain else None
 
     def _chances(self) -> dict[str, float]:
         """Each possible-effect rule's chance, from its gloss: a loss seen once in seven successes
