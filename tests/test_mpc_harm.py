@@ -56,7 +56,11 @@ def test_when_everything_costs_too_much_the_agent_explores():
 
 
 def test_ground_that_hurts_when_first_entered_is_kept_off_and_trusted_ground_is_not():
+    from test_mars_support import stage
+
     run = AgentRun(AgentSpec(kind="walle"), "default", steps=50, seed=0)
+    run.skills.begin_episode(1, 0)
+    stage(run.env, vitals=9)
     assert run.skills.on_enter == run._on_enter
     run._on_enter("grass", 9, 9)
     run._on_enter("grass", 9, 9 - SUDDEN_LOSS)
@@ -155,3 +159,22 @@ effect(r_tree_wood,T,gained(wood,1)) :- occurs(T,collect(tree)), not failed(T).
     assert mpc.futile(facts, Step("collect(tree)", 1, "have(wood,2)")) is None
     assert mpc.futile(facts, Step("drink(lava)", 1, "survive: drink")) is None  # nothing known of it
     assert mpc.futile(facts, Step("attack(zombie)", 1, "survive: defend")) is None
+
+
+def test_ground_where_most_steps_cost_health_is_kept_off_unless_something_else_explains_it():
+    from test_mars_support import spawn, stage
+
+    run = AgentRun(AgentSpec(kind="walle"), "default", steps=50, seed=0)
+    run.skills.begin_episode(1, 0)
+    stage(run.env, vitals=9)
+    for _ in range(3):
+        run._on_enter("sand", 9, 8)
+    run._on_enter("sand", 9, 9)
+    assert "sand" not in run.scene.beliefs.avoid  # three of four
+    run._on_enter("sand", 9, 8)
+    assert "sand" in run.scene.beliefs.avoid and "sand" not in run.scene.beliefs.walkable
+    # a zombie next to the player explains a loss: grass is not blamed
+    spawn(run.env, "zombie", (1, 0))
+    for _ in range(6):
+        run._on_enter("grass", 9, 8)
+    assert "grass" not in run.scene.beliefs.avoid

@@ -47,6 +47,9 @@ SAFE_HEALTH = 5
 """Experiments (actions tried only to learn what they do) wait until health is at least this."""
 SUDDEN_LOSS = 3
 """A loss of at least this much health in the step that enters new ground is blamed on it."""
+CHRONIC_ENTRIES = 4
+CHRONIC_SHARE = 0.6
+"""Ground is kept off once at least CHRONIC_ENTRIES steps onto it, and that share of all, cost health."""
 
 
 class AgentSpec(BaseModel):
@@ -155,6 +158,8 @@ class AgentRun:
         self.scene = Scene(self.env.engine.area, beliefs=Beliefs(), learn_materials=True)
         self.skills = Skills(self.env, self.scene, run_seed=seed, stop_when_hurt=True)
         self.safe_ground: set[str] = set()
+        self.entries: dict[str, list[int]] = {}
+        """Per ground material: steps onto it, and of those the ones that cost health."""
         if spec.kind != "prior" and "scene" in spec.knowledge:
             self.skills.on_enter = self._on_enter
         self.prior = prior or _prior_rules()
@@ -337,15 +342,34 @@ class AgentRun:
     def _on_enter(self, material: str | None, health_before: int, health_after: int) -> None:
         """The scene graph's lesson of a step: ground first entered with a sudden loss of health
         (a death trap, as Mars's terrain can make coal) is kept away from from now on; ground
-        entered unharmed is trusted. The common-sense agent learns nothing of it."""
+        entered unharmed is trusted, unless most steps onto it cost health (sand that burns a
+        little at every step). The common-sense agent learns nothing of it."""
         if material is None:
             return
-        if health_before - health_after >= SUDDEN_LOSS and material not in self.safe_ground:
+        if not self._hurt_from_outside():
+            entries = self.entries.setdefault(material, [0, 0])
+            entries[0] += 1
+            entries[1] += health_after < health_before
+        entries = self.entries.get(material, [0, 0])
+        if entries[1] >= CHRONIC_ENTRIES and entries[1] >= CHRONIC_SHARE * entries[0] and material not in self.scene.beliefs.avoid:
+            self.scene.beliefs.walkable.discard(material)
+            self.scene.beliefs.avoid.add(material)
+            log.info("%s: %s keeps off %s from now on (%d of %d steps onto it cost health)", self.world_name, self.spec.label, material, entries[1], entries[0])
+        elif health_before - health_after >= SUDDEN_LOSS and material not in self.safe_ground:
             self.scene.beliefs.walkable.discard(material)
             self.scene.beliefs.avoid.add(material)
             log.info("%s: %s keeps off %s from now on (entering it cost %d health)", self.world_name, self.spec.label, material, health_before - health_after)
         elif health_after >= health_before:
             self.safe_ground.add(material)
+
+    def _hurt_from_outside(self) -> bool:
+        """Something else may have cost the health of a step: a vital at 0 or a creature (or an
+        arrow) next to the player."""
+        player = self.env.player
+        if any(player.inventory[v] <= 0 for v in ("food", "drink", "energy")):
+            return True
+        px, py = int(player.pos[0]), int(player.pos[1])
+        return any(obj is not player and abs(int(obj.pos[0]) - px) + abs(int(obj.pos[1]) - py) <= 2 for obj in self.env.engine.world.objects)
 
     def _note_outcome(self, t: Transition) -> None:
         if t.success:
