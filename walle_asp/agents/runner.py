@@ -362,6 +362,44 @@ class AgentRun:
         elif health_after >= health_before:
             self.safe_ground.add(material)
 
+    def _open_ways(self) -> list[str]:
+        """Directions whose next cell is not of ground kept off (a random step may still find
+        that ground believed solid can be walked)."""
+        from ..envs.mars.engine import DIRECTIONS
+
+        px, py = self.scene.pos
+        out = []
+        for name in ("left", "right", "up", "down"):
+            dx, dy = DIRECTIONS[name]
+            material = self.env.engine.world[(px + dx, py + dy)][0]
+            if material is not None and material not in self.scene.beliefs.avoid:
+                out.append(name)
+        return out
+
+    def _escape(self) -> tuple[str, ...]:
+        """The shortest walk off the ground kept off that the player stands on, over that ground,
+        to the nearest cell of other ground (nothing when it stands elsewhere)."""
+        import numpy as np
+
+        here = self.env.engine.world[self.scene.pos][0]
+        avoid = self.scene.beliefs.avoid
+        if here not in avoid:
+            return ()
+        avoid.discard(here)
+        self.scene.beliefs.walkable.add(here)
+        try:
+            dist = self.scene.distances()
+            ids = self.env.engine.world._mat_ids
+            mask = (dist > 0) & self.scene.seen & ~np.isin(self.scene.material, [ids[m] for m in avoid | {here} if m in ids])
+            if not mask.any():
+                return ()
+            cells = np.argwhere(mask)
+            best = cells[int(np.argmin(dist[mask]))]
+            return self.scene.path_to((int(best[0]), int(best[1]))) or ()
+        finally:
+            self.scene.beliefs.walkable.discard(here)
+            avoid.add(here)
+
     def _hurt_from_outside(self) -> bool:
         """Something else may have cost the health of a step: a vital at 0 or a creature (or an
         arrow) next to the player."""
@@ -459,10 +497,11 @@ class AgentRun:
 
     def _explore(self, rng: random.Random, seek: str | None = None) -> None:
         """Walk toward the edge of the map seen so far (unrecorded moves); when looking for a
-        material, toward the edge nearest to what it is believed to be found next to."""
+        material, toward the edge nearest to what it is believed to be found next to. Standing on
+        ground it keeps off, the walk leaves it by the shortest way first."""
         frontier = self.scene.frontier()
-        moves: Sequence[str] = ()
-        if frontier:
+        moves: Sequence[str] = self._escape()
+        if not moves and frontier:
             near = self.found_near.get(seek) if seek else None
             candidates = frontier[:3]
             if near is not None:
@@ -478,7 +517,7 @@ class AgentRun:
             cell = rng.choice(candidates)
             moves = self.scene.path_to(cell) or ()
         if not moves:
-            moves = [rng.choice(("left", "right", "up", "down"))] * 3
+            moves = [rng.choice(self._open_ways() or ["left", "right", "up", "down"])] * 3
         for direction in list(moves)[:FRONTIER_STEPS]:
             if self.env.done or self.env.step_count >= self.steps:
                 break
