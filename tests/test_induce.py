@@ -160,3 +160,18 @@ def test_an_action_failed_once_and_never_seen_to_work_waits_for_a_missing_tool()
     # with no tool missing there is nothing to suspect, and one failure condemns nothing
     armed = [coal[0].model_copy(update={"before": ("has(wood_pickaxe,1)", "has(wood_sword,1)")})]
     assert failure_candidates(armed + [MAKE_PICKAXE, make_sword], actions=["collect(coal)"]) == []
+
+
+def test_a_cost_that_takes_all_when_fewer_are_held_gets_two_chance_rules():
+    kills = [
+        T(1, ["has(food,9)"], "attack(skeleton)", True, ["has(food,3)"]),
+        T(2, ["has(food,4)"], "attack(skeleton)", True, []),
+        T(3, ["has(food,8)"], "attack(skeleton)", True, ["has(food,2)"]),
+    ]
+    rules = {c.rule.id: c.rule for c in effect_candidates(kills) if "_may_cost_" in c.rule.id}
+    assert set(rules) == {"r_attack_skeleton_may_cost_food_6_at_most", "r_attack_skeleton_may_cost_food_6_all_below"}
+    assert rules["r_attack_skeleton_may_cost_food_6_at_most"].clause.endswith("lost(food,6)) :- occurs(T,attack(skeleton)), count(T,food,N), N >= 6, not failed(T).")
+    assert "uses 6 food, all of it when fewer are held (observed after 100% of successes)" in rules["r_attack_skeleton_may_cost_food_6_all_below"].gloss
+    gate_text("\n".join(r.clause for r in rules.values()) + "\n")
+    # one full loss is not enough
+    assert not [c for c in effect_candidates(kills[:2]) if "_may_cost_" in c.rule.id]

@@ -31,6 +31,7 @@ MIN_OBSERVED = 2
 MIN_FLUENT_SUPPORT = 3
 MIN_CHANCE = 0.05
 DRIFT = 0.05
+CAPPED_SHARE = 0.75
 NOT_EFFECTS = ("known", "reachable", "sees", "night")
 
 
@@ -86,6 +87,7 @@ def effect_candidates(transitions: Sequence[Transition], bias: ModeBias = ModeBi
         if len(rows) < MIN_OBSERVED:
             continue
         out.extend(_inventory_effects(action, rows, drifting, background, total, passive_rate, learner))
+        out.extend(_capped_losses(action, rows, drifting, learner))
         out.extend(_fluent_effects(action, rows, bias, learner))
     return out
 
@@ -113,6 +115,36 @@ def _inventory_effects(action, rows, drifting, background, total, passive_rate, 
             elsewhere = max(elsewhere, passive_rate.get(effect, 0.0))
         if freq >= MIN_CHANCE and freq >= 3 * elsewhere and (item not in drifting or seen >= 3):
             out.append(_candidate(f"r_{_slug(action)}_may_{_effect_slug(effect)}", action, effect, (), seen, learner, "may", freq))
+    return out
+
+
+def _capped_losses(action, rows, drifting, learner) -> list[Candidate]:
+    """A cost of K of an item that takes all of it when fewer are held (killing a skeleton costs
+    six food, or whatever food is left): the amounts differ from one success to the next, so no
+    exact ``lost(I,N)`` is seen twice. Two chance rules, K when at least K is held, all of it
+    below that, when the largest loss K (at least 2) is seen at least twice and that reading fits
+    most successes (a drifting item may be off by one)."""
+    out = []
+    items = sorted({i for b, a in rows for i in b.counts if a.counts.get(i, 0) < b.counts[i]})
+    for item in items:
+        losses = [(b.counts.get(item, 0), b.counts.get(item, 0) - a.counts.get(item, 0)) for b, a in rows]
+        k = max(d for _, d in losses)
+        if k < 2 or sum(1 for _, d in losses if d >= k - (item in drifting)) < MIN_OBSERVED:
+            continue
+        tolerance = 1 if item in drifting else 0
+        fits = sum(1 for held, d in losses if held > 0 and abs(d - min(k, held)) <= tolerance)
+        freq = fits / len(rows)
+        if freq < CAPPED_SHARE:
+            continue
+        base = f"r_{_slug(action)}_may_cost_{_slug(item)}_{k}"
+        words = f"{action} uses {k} {item}, all of it when fewer are held (observed after {freq:.0%} of successes)"
+        clauses = (
+            (f"{base}_at_most", f"may({base}_at_most,T,lost({item},{k})) :- occurs(T,{action}), count(T,{item},N), N >= {k}, not failed(T)."),
+            (f"{base}_all_below", f"may({base}_all_below,T,lost({item},N)) :- occurs(T,{action}), count(T,{item},N), N > 0, N < {k}, not failed(T)."),
+        )
+        for rid, clause in clauses:
+            rule = Rule(id=rid, kind="may", clause=clause, gloss=words, provenance=Provenance(learner=learner, support=fits))
+            out.append(Candidate(rule, 1, fits))
     return out
 
 
