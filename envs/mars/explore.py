@@ -38,7 +38,7 @@ from .env import MarsEnv
 from .scene import MOVE_ORDER, Beliefs, Scene
 from .skills import CREATURES, Skills
 from .state import NIGHT_BELOW, facing_of
-from .world import MAKEABLE, MATERIALS, PLACEABLE, VITALS, World, load_world
+from .world import MAKEABLE, MATERIALS, PLACEABLE, World, load_world
 
 log = logging.getLogger(__name__)
 
@@ -124,8 +124,6 @@ class Explorer:
         self.scene = Scene(self.env.engine.area, beliefs=self.beliefs, learn_materials=True)
         self.skills = Skills(self.env, self.scene, run_seed=seed)
         self.seen: Counter = Counter()
-        self.always_held: dict[str, frozenset[str]] = {}
-        """Per action: the items held at every one of its tries so far."""
         self.transitions: list[Transition] = []
         self.can_exist = _can_exist(world)
         self.habitats = _habitats(world)
@@ -198,8 +196,6 @@ class Explorer:
                 self.shelter_failed_at = self.env.engine.step_count // 50
             self.transitions.append(t)
             self.seen[(t.action, t.success)] += 1
-            held = self._held()
-            self.always_held[t.action] = self.always_held[t.action] & held if t.action in self.always_held else held
             if t.action.startswith("go_to(") and not t.success and t.stochastic:
                 self.cooling[t.action[len("go_to("):-1]] = self.used + COOLDOWN
             if result.steps == 0 and not t.success:
@@ -485,17 +481,8 @@ class Explorer:
         return self.rng.choices([a for a, _ in options], weights=weights)[0]
 
     def _novelty(self, action: str) -> float:
-        """NOVEL_OUTCOME for a probe whose outcome here has not been recorded for it, or that
-        would be its first try without an item held at all its tries so far (does it need it?)."""
         expected = self._expected(action)
-        if expected is not None and not self.seen[(action, expected)]:
-            return NOVEL_OUTCOME
-        if self.always_held.get(action, frozenset()) - self._held():
-            return NOVEL_OUTCOME
-        return 1.0
-
-    def _held(self) -> frozenset[str]:
-        return frozenset(i for i, n in self.env.player.inventory.items() if n > 0 and i not in VITALS)
+        return NOVEL_OUTCOME if expected is not None and not self.seen[(action, expected)] else 1.0
 
     def _expected(self, action: str) -> bool | None:
         """Whether ``action`` would succeed from here by what the world asks of the inventory and
