@@ -178,3 +178,14 @@ def test_ground_where_most_steps_cost_health_is_kept_off_unless_something_else_e
     for _ in range(6):
         run._on_enter("grass", 9, 8)
     assert "grass" not in run.scene.beliefs.avoid
+
+
+def test_no_collect_goal_past_the_inventory_cap():
+    from walle_asp.agents.planner import INVENTORY_CAP, View
+
+    run = AgentRun(AgentSpec(kind="prior"), "default", steps=50, seed=0)
+    planner = run._proposer()
+    full = View.of([f"has(drink,{INVENTORY_CAP})", "has(wood,2)"])
+    goals = planner.goals(full, set())
+    assert "have(wood,3)" in goals
+    assert not [g for g in goals if g.startswith("have(drink,")]

@@ -21,6 +21,8 @@ from .beliefs import RecipeBook
 CREATURES = ("cow", "zombie", "skeleton")
 DEFAULT_PLACEABLE = ("grass", "sand", "path")
 EXPLORE = "explore"
+INVENTORY_CAP = 9
+"""Crafter's most of any item: a goal of holding more can never be met."""
 SHELTER_STONES = 3
 """Stones kept for walling up a nook at night (the shelter skill); sleeping happens there."""
 MAX_DEPTH = 7
@@ -125,7 +127,8 @@ class Planner:
                 continue
             kind, _, what = a.partition("_")
             if kind == "collect":
-                out.append(f"have({what},{view.count(what) + 1})")
+                if view.count(what) < INVENTORY_CAP:  # at the cap, collecting more shows nothing
+                    out.append(f"have({what},{view.count(what) + 1})")
             elif kind in ("place", "make"):
                 out.append(f"do({kind}({what}))")
             elif a == "eat_plant":

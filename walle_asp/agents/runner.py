@@ -36,7 +36,7 @@ from ..records import RuleFileHeader, RuleSet, Transition
 from ..worldmodel import WorldModel
 from .beliefs import RecipeBook
 from .mpc import MPC, VITALS
-from .planner import EXPLORE, Planner, View
+from .planner import EXPLORE, INVENTORY_CAP, Planner, View
 
 log = logging.getLogger(__name__)
 
@@ -182,6 +182,8 @@ class AgentRun:
         self.succeeded: set[str] = set()
         self.richest_failure: dict[str, Counter] = {}
         self.stock_rounds: Counter = Counter()
+        self.stock_since: dict[str, int] = {}
+        """Per action being stocked for: the step of its last try (within the current episode)."""
         """Per action that never succeeded: the most of each item held at any of its failures."""
         self.learn_seconds = 0.0
         self.seen_near: dict[str, Counter] = {}
@@ -251,6 +253,7 @@ class AgentRun:
         seed = episode_seed(self.seed, index)
         rng = random.Random(seed)
         facts = self.skills.begin_episode(seed, index)
+        self.stock_since = dict.fromkeys(self.stock_since, 0)  # step counts start again
         planner = self._proposer()
         if self.model is not None and self.spec.knowledge_in == "model":
             planner.judge = lambda facts, action: self.model.check(sorted(facts), action).ok
@@ -414,6 +417,7 @@ class AgentRun:
             self.succeeded.add(t.action)
             self.richest_failure.pop(t.action, None)
         elif t.action_name in RETRIED and t.action not in self.succeeded:
+            self.stock_since[t.action] = self.env.step_count
             richest = self.richest_failure.setdefault(t.action, Counter())
             for item, n in _holdings(t.before).items():
                 richest[item] = max(richest[item], n)
@@ -455,14 +459,18 @@ class AgentRun:
         return out
 
     def _achievement_retry(self, facts: Sequence[str], planner: Planner) -> str | None:
-        """A place or make whose stock is complete, where it can be done right here."""
+        """A place or make whose stock is complete, or that has waited STOCK_PATIENCE steps for it
+        and holds more of something than at any of its failures, where it can be done right here."""
         view = View.of(facts)
         for action in self._stocking():
             targets = self._stock_targets(action, planner)
-            if not targets or any(view.count(item) < n for item, n in targets.items()):
+            complete = bool(targets) and all(view.count(item) >= n for item, n in targets.items())
+            waited = self.env.step_count - self.stock_since.get(action, self.env.step_count) >= STOCK_PATIENCE
+            if not complete and not (waited and action in self._retry(facts)):
                 continue
             if action.startswith("make(") or (action.startswith("place(") and view.facing in planner.placeable):
                 self.stock_rounds[action] += 1
+                self.stock_since[action] = self.env.step_count
                 richest = self.richest_failure[action]
                 for item, n in _holdings(facts).items():
                     richest[item] = max(richest[item], n)
@@ -527,8 +535,10 @@ class AgentRun:
                 break
 
 
-STOCK_CAP = 9
+STOCK_CAP = INVENTORY_CAP
 """Crafter's inventory limit: no stock target above it."""
+STOCK_PATIENCE = 150
+"""Steps a richer retry waits for its whole stock before it settles for holding more of something."""
 STOCK_ROUNDS = 3
 """Richer retries of one place or make per run before its stock is given up."""
 RETRIED = ("place", "make", "collect", "drink")
