@@ -37,7 +37,7 @@ from walle_asp.errors import BadInputError, WorldError
 from walle_asp.records import atomic_write_text
 
 from . import recipes
-from .world import CREATURES, MAKEABLE, NEIGHBOUR_KEYS, TERRAIN, World, parse_world
+from .world import CREATURES, NEIGHBOUR_KEYS, TERRAIN, World, parse_world
 
 CHANGES = ("terrain", "survival", "task")
 MAX_ATTEMPTS = 200_000

@@ -52,7 +52,7 @@ def _print_text(report, rulesets, verbose: bool = False) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from ..consistency import check
-    from ..errors import RuleFileError, WalleError
+    from ..errors import WalleError
     from ..records import CheckReport, read_transitions
     from ..rulefile import load_rule_files
 

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 
 HELP = "learn a world's rules: explore it (or read transitions) and align the common-sense prior"
 

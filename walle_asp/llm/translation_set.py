@@ -9,7 +9,6 @@ are computed by clingo (``encodings/base.lp`` with the pool's facts).
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from pathlib import Path
 
