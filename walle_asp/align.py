@@ -116,12 +116,13 @@ def _surviving(prior: RuleSet, report: CheckReport) -> list[Rule]:
     return [r for r in prior.rules if r.id not in bad]
 
 
-def _revisions(prior: RuleSet, bad: set[str], buffer: Sequence[Transition]) -> list[Rule]:
+def _revisions(prior: RuleSet, survivors: Sequence[Rule], buffer: Sequence[Transition]) -> list[Rule]:
     """Refuted failure rules of the prior that read what the player faces or stands on through a
     variable (``holds(T,facing(M))``), each specialised to exclude the values its contradicting
     successes held: the least change that makes it consistent keeps the part nobody refuted (a
     plant seen placed on sand no longer "can only be placed on grass", yet still not on a tree)."""
-    revisable = [r for r in prior.rules if r.id in bad and r.kind == "fail" and _OPEN_CONTEXT.search(r.clause)]
+    kept_ids = {r.id for r in survivors}
+    revisable = [r for r in prior.rules if r.id not in kept_ids and r.kind == "fail" and _OPEN_CONTEXT.search(r.clause)]
     if not revisable:
         return []
     table = fire_table(prior, buffer)
@@ -220,7 +221,7 @@ class Aligner:
         # 3. prior rules no transition contradicts
         prior_report = check([self.prior], buffer, explain=False)
         survivors = _surviving(self.prior, prior_report)
-        survivors += _revisions(self.prior, {r.id for r in self.prior.rules} - {r.id for r in survivors}, buffer)
+        survivors += _revisions(self.prior, survivors, buffer)
         survivor_set = RuleSet(header=self.header, rules=tuple(survivors))
         base = fire_table(survivor_set, buffer)
 

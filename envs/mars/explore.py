@@ -64,9 +64,9 @@ DAY = 300
 """Crafter's day length in steps (daylight as the engine computes it)."""
 LOW = 4
 WEAK = 4
+"""At or below this health the explorer steps away from threats rather than fight them."""
 THIRSTY = 2
 """At or below this drink, a source that hurts is drunk when none that does not is known."""
-"""At or below this health the explorer steps away from threats rather than fight them."""
 DUSK = 30
 DUSK_DRINK = 7
 DUSK_FOOD = 6
@@ -86,11 +86,11 @@ FRONTIER_STEPS = 8
 CHASE = 6
 """Creatures farther than this many moves are not chased: they move while the player walks."""
 COOLDOWN = 40
+"""Steps during which a target a navigation failed to reach is not chosen again."""
 NOVEL_OUTCOME = 4.0
 """A probe whose outcome here, by the world's rules, is one the run has not yet recorded for that
 action weighs this many times more (so that a drink seen only to succeed is also tried without
 what it needs, and a collect seen only to fail is tried once the tool is held)."""
-"""Steps during which a target a navigation failed to reach is not chosen again."""
 SWORDS = ("wood_sword", "stone_sword", "iron_sword")
 EVADE = "evade"
 EXPLORE = "explore"

@@ -477,7 +477,6 @@ class Skills:
                 return _Nav(False, "I am sleeping", used > 1)
             plan = self.scene.plan(target)
 
-
     def _blocker(self, target: str) -> str | None:
         """The direction of a creature next to the player that alone stands in the way to
         ``target``, when fighting it costs no health (a creature whose killing hurts is left be)."""

@@ -78,14 +78,10 @@ class MPC:
         if not self.judge_harm or self.model is None:
             return None
         counts = View.of(facts).counts
-        chances = self._chances()
         worst: dict[str, float] = {}
-        for rule, kind, term in self.model.effects(list(facts), action):
-            if term.startswith("lost(") and term.count(",") == 1:
-                item, n = term[5:-1].split(",")
-                if item in VITALS and n.isdigit():
-                    chance = chances.get(rule, 1.0) if kind == "may" else 1.0
-                    worst[item] = max(worst.get(item, 0), chance * int(n))
+        for change, item, n, chance, _certain in self._changes(facts, action):
+            if change == "lost" and item in VITALS and n is not None:
+                worst[item] = max(worst.get(item, 0), chance * n)
         for item, loss in sorted(worst.items()):
             left = counts.get(item, 0) - loss
             if (item == "health" and loss >= HARM_HEALTH) or (item != "health" and loss >= HARM_VITAL and left < VITAL_FLOOR):
@@ -105,16 +101,13 @@ class MPC:
             return None
         if self.model is None or step.action.split("(")[0] not in ("collect", "drink", "eat", "attack"):
             return None
-        chances = self._chances()
         lost = gained = 0.0
         certain = False
-        for rule, kind, term in self.model.effects(list(facts), step.action):
-            chance = chances.get(rule, 1.0) if kind == "may" else 1.0
-            certain |= kind == "effect"
-            if term.startswith((f"lost({item},", f"gained({item},")):
-                n = term[term.rindex(",") + 1:-1]
-                amount = chance * (int(n) if n.isdigit() else 1)
-                if term.startswith("lost("):
+        for change, what, n, chance, sure in self._changes(facts, step.action):
+            certain |= sure
+            if what == item and change in ("lost", "gained"):
+                amount = chance * (n if n is not None else 1)
+                if change == "lost":
                     lost = max(lost, amount)
                 else:
                     gained = max(gained, amount)
@@ -123,6 +116,18 @@ class MPC:
         if lost >= 0.5:
             return f"{lost:g} {item} (not a gain of it)"
         return f"no gain of {item}" if certain else None
+
+    def _changes(self, facts: Iterable[str], action: str) -> list[tuple[str, str | None, int | None, float, bool]]:
+        """The model's predicted effects of ``action`` read once: (``lost``/``gained``/other, item,
+        amount when a number, chance (1 for a certain effect), certain)."""
+        chances = self._chances()
+        out = []
+        for rule, kind, term in self.model.effects(list(facts), action):
+            chance = chances.get(rule, 1.0) if kind == "may" else 1.0
+            change, _, inner = term.partition("(")
+            item, n = inner[:-1].split(",") if change in ("lost", "gained") and inner.count(",") == 1 else (None, "")
+            out.append((change, item, int(n) if n.isdigit() else None, chance, kind == "effect"))
+        return out
 
     def _chances(self) -> dict[str, float]:
         """Each possible-effect rule's chance, from its gloss: a loss seen once in seven successes

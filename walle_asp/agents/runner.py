@@ -181,10 +181,10 @@ class AgentRun:
         self.tried: set[str] = set()
         self.succeeded: set[str] = set()
         self.richest_failure: dict[str, Counter] = {}
+        """Per action that never succeeded: the most of each item held at any of its failures."""
         self.stock_rounds: Counter = Counter()
         self.stock_since: dict[str, int] = {}
         """Per action being stocked for: the step of its last try (within the current episode)."""
-        """Per action that never succeeded: the most of each item held at any of its failures."""
         self.learn_seconds = 0.0
         self.seen_near: dict[str, Counter] = {}
         if spec.kind == "oracle":
@@ -385,11 +385,12 @@ class AgentRun:
         import numpy as np
 
         here = self.env.engine.world[self.scene.pos][0]
-        avoid = self.scene.beliefs.avoid
+        avoid, walkable = self.scene.beliefs.avoid, self.scene.beliefs.walkable
         if here not in avoid:
             return ()
+        was_walkable = here in walkable
         avoid.discard(here)
-        self.scene.beliefs.walkable.add(here)
+        walkable.add(here)
         try:
             dist = self.scene.distances()
             ids = self.env.engine.world._mat_ids
@@ -400,14 +401,15 @@ class AgentRun:
             best = cells[int(np.argmin(dist[mask]))]
             return self.scene.path_to((int(best[0]), int(best[1]))) or ()
         finally:
-            self.scene.beliefs.walkable.discard(here)
+            if not was_walkable:
+                walkable.discard(here)
             avoid.add(here)
 
     def _hurt_from_outside(self) -> bool:
         """Something else may have cost the health of a step: a vital at 0 or a creature (or an
         arrow) next to the player."""
         player = self.env.player
-        if any(player.inventory[v] <= 0 for v in ("food", "drink", "energy")):
+        if any(player.inventory[v] <= 0 for v in VITALS if v != "health"):
             return True
         px, py = int(player.pos[0]), int(player.pos[1])
         return any(obj is not player and abs(int(obj.pos[0]) - px) + abs(int(obj.pos[1]) - py) <= 2 for obj in self.env.engine.world.objects)
@@ -418,9 +420,13 @@ class AgentRun:
             self.richest_failure.pop(t.action, None)
         elif t.action_name in RETRIED and t.action not in self.succeeded:
             self.stock_since[t.action] = self.env.step_count
-            richest = self.richest_failure.setdefault(t.action, Counter())
-            for item, n in _holdings(t.before).items():
-                richest[item] = max(richest[item], n)
+            self._raise_richest(t.action, t.before)
+
+    def _raise_richest(self, action: str, facts: Sequence[str]) -> None:
+        """Count what ``facts`` hold as held at a failure of ``action`` (a retry from them needs more)."""
+        richest = self.richest_failure.setdefault(action, Counter())
+        for item, n in _holdings(facts).items():
+            richest[item] = max(richest[item], n)
 
     def _retry(self, facts: Sequence[str]) -> list[str]:
         """Actions that have only ever failed, now that more of some item is held than at any of
@@ -471,9 +477,7 @@ class AgentRun:
             if action.startswith("make(") or (action.startswith("place(") and view.facing in planner.placeable):
                 self.stock_rounds[action] += 1
                 self.stock_since[action] = self.env.step_count
-                richest = self.richest_failure[action]
-                for item, n in _holdings(facts).items():
-                    richest[item] = max(richest[item], n)
+                self._raise_richest(action, facts)
                 return action
         return None
 
@@ -483,9 +487,7 @@ class AgentRun:
         retry = self._retry(facts)
         if retry:
             action = rng.choice(retry)
-            richest = self.richest_failure[action]
-            for item, n in _holdings(facts).items():
-                richest[item] = max(richest[item], n)  # the next retry needs more still
+            self._raise_richest(action, facts)
             return action
         options = []
         for f in facts:

@@ -129,9 +129,9 @@ def _capped_losses(action, rows, drifting, learner) -> list[Candidate]:
     for item in items:
         losses = [(b.counts.get(item, 0), b.counts.get(item, 0) - a.counts.get(item, 0)) for b, a in rows]
         k = max(d for _, d in losses)
-        if k < 2 or sum(1 for _, d in losses if d >= k - (item in drifting)) < MIN_OBSERVED:
-            continue
         tolerance = 1 if item in drifting else 0
+        if k < 2 or sum(1 for _, d in losses if d >= k - tolerance) < MIN_OBSERVED:
+            continue
         fits = sum(1 for held, d in losses if held > 0 and abs(d - min(k, held)) <= tolerance)
         freq = fits / len(rows)
         if freq < CAPPED_SHARE:

@@ -198,10 +198,10 @@ def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: d
     return out
 
 
-def _enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, drifting, roles, min_precision) -> list[tuple[tuple[Literal, ...], int, bool]]:
+def _enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision) -> list[tuple[tuple[Literal, ...], int, bool]]:
     """Bodies of one and two literals from the mode bias that explain failures of one action."""
     found: list[tuple[tuple[Literal, ...], int, bool]] = []
-    lits = candidate_literals(views, [idx[p] for p in fail_pos], bias, items, drifting)
+    lits = candidate_literals(views, [idx[p] for p in fail_pos], bias, items, roles.drifting)
     cover = {}
     for lit in lits:
         bits = _bits(views, lit, idx)
@@ -246,8 +246,7 @@ def failure_candidates(
 ) -> list[Candidate]:
     views = [view_of(t) for t in transitions]
     items = sorted({i for v in views for i in v.counts})
-    drifting = drifting_items(transitions, bias)
-    roles = item_roles(transitions, bias, drifting)
+    roles = item_roles(transitions, bias, drifting_items(transitions, bias))
     by_action: dict[str, list[int]] = defaultdict(list)
     for i, t in enumerate(transitions):
         by_action[t.action].append(i)
@@ -270,7 +269,7 @@ def failure_candidates(
         else:
             if ok_mask == 0:
                 found.append(((), fail_mask, False))
-            found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, drifting, roles, min_precision))
+            found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision))
         found.sort(key=lambda f: (-f[1].bit_count(), _weight(f[0], consumed, roles, f[2], bias.weak_fluent_names), [lit.sort_key for lit in f[0]]))
         argument = _argument(action) if bias.lift else None
         for literals, pos, suspects in found[: bias.max_candidates_per_action]:
