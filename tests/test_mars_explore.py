@@ -89,3 +89,41 @@ def test_probes_favour_an_outcome_not_yet_recorded():
     inventory["sapling"] = 1
     assert explorer._expected("drink(lava)") is True
     assert explorer._novelty("drink(lava)") == 1.0
+
+
+def _dear_making() -> str:
+    """The default world, but every make needs a furnace of eight coal beside the table (and coal
+    is mined by hand)."""
+    from walle_asp.envs.mars.world import preset_path
+
+    text = preset_path("default").read_text()
+    text = text.replace("furnace: {uses: {stone: 4}", "furnace: {uses: {coal: 8}")
+    text = text.replace("coal: {require: {wood_pickaxe: 1}", "coal: {require: {}")
+    return text.replace("nearby: [table]}", "nearby: [table, furnace]}").replace("nearby: [table], gives", "nearby: [table, furnace], gives")
+
+
+def test_the_campaign_places_first_when_making_is_far_dearer():
+    from walle_asp.envs.mars.explore import PLACE_FIRST, Explorer
+    from walle_asp.envs.mars.world import parse_world
+
+    dear = parse_world(_dear_making(), "dear_making")
+    assert all("furnace" in rule.nearby for rule in dear.make.values())
+    kinds = {}
+    for world in (load_world("default"), dear):
+        explorer = Explorer(world, seed=0, steps=100)
+        explorer._begin(0)
+        make, place = explorer._cheapest("make"), explorer._cheapest("place")
+        kinds[world.name] = (explorer._campaign(), make.cost / place.cost)
+    assert kinds["default"][0] == "make" and kinds["default"][1] <= PLACE_FIRST
+    assert kinds["dear_making"][0] == "place" and kinds["dear_making"][1] > PLACE_FIRST
+
+
+def test_a_collect_walks_unrecorded_up_to_its_material():
+    from walle_asp.envs.mars.explore import APPROACH_KEEP, Explorer
+
+    explorer = Explorer(load_world("default"), seed=0, steps=400)
+    transitions = explorer.run(1)
+    collects = [t for t in transitions if t.action.startswith(("collect(", "drink(")) and t.success]
+    assert collects
+    # the skill's own steps: at most the moves left to it, a turn and the collect
+    assert max(t.steps for t in collects) <= APPROACH_KEEP + 3, [(t.action, t.steps) for t in collects if t.steps > APPROACH_KEEP + 3]

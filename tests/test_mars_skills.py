@@ -184,3 +184,60 @@ def test_go_to_fights_aside_a_creature_that_alone_blocks_the_way():
     assert t.success, t.feedback
     assert zombie not in env.engine.world.objects
     assert "facing(table)" in t.after
+
+
+def _nightfall(env) -> None:
+    env.engine.step_count = 170  # crafter's first night: daylight below NIGHT_BELOW from step 161
+    env.engine._update_time()
+
+
+def test_shelter_digs_a_pocket_into_stone_closes_it_and_sleeps_sealed():
+    env, skills = _skills(ground="sand", radius=6, vitals=9)
+    for x in range(2, 6):
+        for y in range(-2, 3):
+            put(env, (x, y), "stone")
+    give(env, wood_pickaxe=1, energy=5)
+    _nightfall(env)
+    skills.scene.observe(env)
+    start = tuple(int(v) for v in env.player.pos)
+    sealed_at_night = []
+    primitive = skills.primitive
+
+    def watch(name):
+        info = primitive(name)
+        if skills._is_night() and env.player.sleeping:
+            sealed_at_night.append(skills._sealed())
+        return info
+
+    skills.primitive = watch
+    t = skills.run("shelter").transition
+    assert t.success, t.feedback
+    assert sealed_at_night and all(sealed_at_night), "slept, and only inside a closed pocket"
+    assert "wake_up" in env.engine.unlocked
+    world = env.engine.world
+    dug = [(start[0] + dx, start[1]) for dx in (2, 3)]
+    assert [world[c][0] for c in dug] == ["path", "path"], "two stones mined into the block"
+    assert not skills._sealed(), "in the morning the way out is open again"
+
+
+def test_sealed_means_no_open_way_out():
+    env, skills = _skills(ground="sand", radius=4, vitals=9)
+    for offset in ((-1, 0), (0, -1), (0, 1), (1, -1), (1, 1), (2, 0)):
+        put(env, offset, "stone")
+    skills.scene.observe(env)
+    assert skills._sealed(), "a pocket of two cells, walled all round"
+    spawn(env, "zombie", (1, 0))
+    assert not skills._sealed(), "not with a creature inside"
+    env.engine.world.remove(env.engine.world[(int(env.player.pos[0]) + 1, int(env.player.pos[1]))][1])
+    put(env, (2, 0), "sand")
+    assert not skills._sealed(), "a way leads out"
+
+
+def test_shelter_does_not_dig_where_creatures_walk_on_stone():
+    env, skills = _skills(name="terrain_survival", radius=6, vitals=9)
+    for x in range(2, 6):
+        for y in range(-2, 3):
+            put(env, (x, y), "stone")
+    skills.scene.observe(env)
+    assert "stone" in env.world.walkable
+    assert skills._burrow_site() is None

@@ -22,7 +22,6 @@ arguments give the same transitions: every draw comes from the seed, never from 
 from __future__ import annotations
 
 import logging
-import math
 import random
 from collections import Counter
 from dataclasses import dataclass
@@ -37,7 +36,7 @@ from .engine import DIRECTIONS
 from .env import MarsEnv
 from .scene import MOVE_ORDER, Beliefs, Scene
 from .skills import CREATURES, Skills
-from .state import NIGHT_BELOW, facing_of
+from .state import NIGHT_BELOW, facing_of, steps_to_night
 from .world import MAKEABLE, MATERIALS, PLACEABLE, World, load_world
 
 log = logging.getLogger(__name__)
@@ -51,6 +50,9 @@ PURSUE = 0.65
 """The share of choices that pursue the current goal (the rest probe or survive)."""
 CAMPAIGN_PURSUE = 0.9
 """The same share while the run has not yet seen a make (or a place) succeed."""
+PLACE_FIRST = 2.5
+"""The campaign makes first (a make places its stations on the way) unless its cheapest make is
+estimated this many times dearer than its cheapest place (a table of four coal, a furnace of eight)."""
 UNSEEN_SUCCESS = 2.0
 """The weight of a goal whose action was seen to fail and never to succeed: collecting a material,
 making or placing a thing (any other drawn goal weighs 1 at most)."""
@@ -60,8 +62,6 @@ RECONSIDER = 10
 SWITCH = 0.6
 """Every RECONSIDER choices a campaign goal gives way to one estimated this much cheaper."""
 MAX_DEPTH = 6
-DAY = 300
-"""Crafter's day length in steps (daylight as the engine computes it)."""
 LOW = 4
 WEAK = 4
 """At or below this health the explorer steps away from threats rather than fight them."""
@@ -96,6 +96,8 @@ EVADE = "evade"
 EXPLORE = "explore"
 """What the goal planner answers when what it needs is not on the map seen so far."""
 RESERVE = 4
+APPROACH_KEEP = 2
+"""Moves of a collect's walk left to the skill itself (see Explorer._approach)."""
 MAX_IDLE = 8
 """Choices in a row that moved nothing before a noop lets time pass (so every episode ends)."""
 """Steps kept back at the end of an episode, so that no skill is cut short by the budget."""
@@ -143,17 +145,7 @@ class Explorer:
     def run_episode(self, episode: int) -> list[Transition]:
         """Run one episode (seeded by the run seed and ``episode``); return its transitions."""
         start = len(self.transitions)
-        self.rng = random.Random(episode_seed(self.seed, episode))
-        self.skills.begin_episode(episode_seed(self.seed, episode), episode)
-        self.used = 0
-        self.shelter_failed_at = -1
-        self.cooling: dict[str, int] = {}
-        self.goal: tuple | None = None
-        self.goal_age = 0
-        self.anchor_failures: dict[str, int] = {}
-        self.heading = self.rng.choice(sorted(DIRECTIONS.values()))
-        self.lost_sites = 0
-        self._dist_key = None
+        self._begin(episode)
         idle = 0
         while not self.env.done and self.left() > RESERVE:
             used = self.used
@@ -164,6 +156,20 @@ class Explorer:
                 self.used += 1
                 idle = 0
         return self.transitions[start:]
+
+    def _begin(self, episode: int) -> None:
+        self.rng = random.Random(episode_seed(self.seed, episode))
+        self.skills.begin_episode(episode_seed(self.seed, episode), episode)
+        self.used = 0
+        self.shelter_failed_at = -1
+        self.campaign_first: str | None = None
+        self.cooling: dict[str, int] = {}
+        self.goal: tuple | None = None
+        self.goal_age = 0
+        self.anchor_failures: dict[str, int] = {}
+        self.heading = self.rng.choice(sorted(DIRECTIONS.values()))
+        self.lost_sites = 0
+        self._dist_key = None
 
     def _act(self) -> None:
         action = self._choose()
@@ -181,6 +187,9 @@ class Explorer:
         elif action is None or not self._affordable(action):
             self._wander()
         else:
+            self._approach(action)
+            if self.env.done:
+                return
             try:
                 result = self.skills.run(action, max_steps=self.left() - 1)
             except EnvError:
@@ -200,6 +209,16 @@ class Explorer:
                 self.cooling[t.action[len("go_to("):-1]] = self.used + COOLDOWN
             if result.steps == 0 and not t.success:
                 self._wander()
+
+    def _approach(self, action: str) -> None:
+        """Unrecorded moves along the plan to a collect's (or a drink's) material, all but the last
+        APPROACH_KEEP: what a long walk meets (a creature in the way, a fall) is no part of what
+        collecting needs, and the record is kept to the collect itself."""
+        if not action.startswith(("collect(", "drink(")):
+            return
+        plan = self.scene.plan(_target_of(action))
+        if plan is not None and len(plan.moves) > APPROACH_KEEP:
+            self._walk(plan.moves[:-APPROACH_KEEP])
 
     def _reachable(self) -> set[str]:
         """What the map memory can reach, less the targets a navigation just failed to reach."""
@@ -326,7 +345,7 @@ class Explorer:
         sword = self._sword_now()
         if sword is not None:
             return f"make({sword})"
-        to_night = self._steps_to_night(PREPARE) if self.night_danger else PREPARE + 1
+        to_night = steps_to_night(self.env.engine.step_count, PREPARE) if self.night_danger else PREPARE + 1
         dusk = 0 < to_night <= DUSK
         if inv["drink"] <= (DUSK_DRINK if dusk else LOW):
             sources = self._drink_sources() or (self._drink_sources(harmful=True) if inv["drink"] <= THIRSTY and inv["health"] > WEAK else [])
@@ -366,15 +385,6 @@ class Explorer:
             return None
         action = self._acquire(item, want, depth=0)
         return None if _exploring(action) else action
-
-    def _steps_to_night(self, horizon: int) -> int:
-        """Steps until daylight falls below NIGHT_BELOW (0 at night; horizon + 1 if not that soon)."""
-        now = self.env.engine.step_count
-        for ahead in range(horizon + 1):
-            progress = ((now + ahead) / DAY) % 1 + 0.3
-            if 1 - abs(math.cos(math.pi * progress)) ** 3 < NIGHT_BELOW:
-                return ahead
-        return horizon + 1
 
     def _sword_now(self) -> str | None:
         """A sword better than the best held that can be made right here, right now."""
@@ -520,11 +530,16 @@ class Explorer:
         return None
 
     def _campaign(self) -> str | None:
-        """The kind of goal the run has not yet seen succeed: make first, then place."""
-        for kind in ("make", "place"):
-            if not any(ok and a.startswith(f"{kind}(") for (a, ok) in self.seen):
-                return kind
-        return None
+        """The kind of goal the run has not yet seen succeed: make first, then place, unless the
+        episode's first look found making far dearer than placing (see PLACE_FIRST)."""
+        unseen = [k for k in ("make", "place") if not any(ok and a.startswith(f"{k}(") for (a, ok) in self.seen)]
+        if len(unseen) < 2:
+            return unseen[0] if unseen else None
+        if self.campaign_first is None:
+            make, place = self._cheapest("make"), self._cheapest("place")
+            dear = place is not None and (make is None or make.cost > PLACE_FIRST * place.cost)
+            self.campaign_first = "place" if dear else "make"
+        return self.campaign_first
 
     def _stale(self, goal: tuple) -> bool:
         if self._reached(goal):

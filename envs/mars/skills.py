@@ -22,8 +22,6 @@ Actions (terms, as in the shared vocabulary) and what success means:
   (the creatures or the map that defeated it are not in the facts).
 * ``shelter``: at night, wait it out in a nook (see :meth:`Skills._do_shelter`); marked
   ``stochastic``: what the night brings is not in the facts.
-* ``shelter``: at night, wait it out in a nook (see :meth:`Skills._do_shelter`); marked
-  ``stochastic``: what the night brings is not in the facts.
 * primitives ``move(D)``, ``do``, ``noop``. A move's outcome depends on a cell the facts do not
   show, so it is marked ``stochastic``.
 
@@ -56,6 +54,8 @@ MAX_HITS = 12
 UNDER_ATTACK = 2
 """Health lost on the way that makes navigation stop, so that whoever drives it can fight back."""
 NOOK_RADIUS = 12
+POCKET = 4
+"""A shelter is sealed when the open cells linked to the player's number at most this, none held."""
 MORNING_WAIT = 60
 MAX_WAITS = 8
 MAX_PUSHES = 2
@@ -284,11 +284,11 @@ class Skills:
     # ------------------------------------------------------------------ the night
 
     def _do_shelter(self, _):
-        """Wait out the night in a nook (or where the player stands when none can be reached): walk
-        to the known cell with the fewest open sides, wall up
-        what stones and the trick of stepping out and back allow (a move turns the player), fight
-        what comes through the last opening, and wall that too once its attacker is dead. Sleep
-        only when walled in on all four sides. Success: alive when the night is over."""
+        """Wait out the night in a nook (or where the player stands when none can be reached): dig a
+        pocket into stone and close it behind (:meth:`_burrow`), or else walk to the known cell with
+        the fewest open sides, wall up what stones and the trick of stepping out and back allow (a
+        move turns the player), fight what comes through the last opening, and wall that too once
+        its attacker is dead. Sleep only when sealed in. Success: alive when the night is over."""
         before, observation = self._snapshot()
         if not self._is_night():
             return before, observation, "shelter", False, "shelter: it is not night", False
@@ -301,7 +301,7 @@ class Skills:
             if enemy is not None:
                 self._fight(enemy)
                 self._wall_up()
-            elif not self._open_sides() and self.env.player.inventory["energy"] < self.env.world.items["energy"].max and not slept:
+            elif self._sealed() and self.env.player.inventory["energy"] < self.env.world.items["energy"].max and not slept:
                 self.primitive("sleep")
                 slept = True
                 while self.env.player.sleeping and not self.env.done and self._left() > 0:
@@ -315,6 +315,9 @@ class Skills:
     def _take_cover(self) -> None:
         """Walk to the nearest known nook and wall up what can be walled (sleeping in the open is
         how players die: a zombie hits a sleeper for 7)."""
+        site = self._burrow_site()
+        if site is not None and self._burrow(*site):
+            return
         cell = self._nook()
         for move in (self.scene.path_to(cell) or ()) if cell is not None else ():
             if self.env.done or self._left() <= 2:
@@ -415,15 +418,115 @@ class Skills:
             self.primitive("do")
 
     def _unwall(self) -> None:
-        """In the morning, open the way out again by mining a stone placed around (if the player can)."""
-        if self.env.done or self._left() <= 0 or self._open_sides():
+        """In the morning, open the way out again by mining a stone around (if the player can), one
+        with open ground behind it first."""
+        if self.env.done or self._left() <= 0 or not self._sealed():
             return
-        for d in DIRECTIONS:
+        x, y = self.scene.pos
+        beyond = {d: self._inside((x + 2 * dx, y + 2 * dy)) and self._open((x + 2 * dx, y + 2 * dy)) for d, (dx, dy) in DIRECTIONS.items()}
+        for d in sorted(DIRECTIONS, key=lambda d: not beyond[d]):
+            if self.env.done or self._left() <= 1:
+                return
             if self.env.engine.world[self._cell(d)][0] == "stone":
                 self.primitive(f"move_{d}")
                 self.primitive("do")
-                if self._open_sides():
+                if not self._sealed():
                     return
+
+    def _inside(self, cell) -> bool:
+        width, height = self.scene.area
+        return 0 <= cell[0] < width and 0 <= cell[1] < height
+
+    def _sealed(self) -> bool:
+        """No way leads out: the open cells linked to the player's (see :meth:`_open`) are at most
+        POCKET and hold nothing (a creature, an arrow)."""
+        start = self.scene.pos
+        reached, todo = {start}, [start]
+        while todo:
+            x, y = todo.pop()
+            for dx, dy in DIRECTIONS.values():
+                cell = (x + dx, y + dy)
+                if cell in reached or not self._inside(cell) or not self._open(cell):
+                    continue
+                if self.env.engine.world[cell][1] is not None or len(reached) >= POCKET:
+                    return False
+                reached.add(cell)
+                todo.append(cell)
+        return True
+
+    def _burrow_site(self) -> tuple[tuple[int, int], str] | None:
+        """The nearest reachable cell E and direction d such that the two cells beyond E are seen
+        stone, walled in by seen cells creatures cannot enter: mined, they make a pocket that one
+        stone placed on E closes."""
+        import numpy as np
+
+        if "stone" in self.env.world.walkable:
+            return None
+        world = self.env.engine.world
+        dist = self.scene.distances()
+
+        def solid(cell) -> bool:
+            return self._inside(cell) and bool(self.scene.seen[cell]) and not self._open(cell)
+
+        def stone(cell) -> bool:
+            return self._inside(cell) and bool(self.scene.seen[cell]) and world[cell][0] == "stone" and world[cell][1] is None
+
+        best = None
+        for x, y in np.argwhere((dist >= 0) & (dist <= NOOK_RADIUS)):
+            x, y = int(x), int(y)
+            for d, (dx, dy) in DIRECTIONS.items():
+                first, second = (x + dx, y + dy), (x + 2 * dx, y + 2 * dy)
+                if not (stone(first) and stone(second)):
+                    continue
+                walls = [(c[0] + px, c[1] + py) for c in (first, second) for px, py in ((dy, dx), (-dy, -dx))]
+                walls.append((x + 3 * dx, y + 3 * dy))
+                if all(solid(w) for w in walls):
+                    key = (int(dist[x, y]), (x, y), d)
+                    if best is None or key < best:
+                        best = key
+        return None if best is None else (best[1], best[2])
+
+    def _burrow(self, entrance: tuple[int, int], direction: str) -> bool:
+        """Walk to ``entrance`` (fighting a creature in the way), mine two stones in ``direction``
+        stepping in after each, step back one (a move turns the player toward the entrance) and
+        place a stone on it. True when in the pocket, even if not yet closed (the night's watch
+        fights what comes and walls it up); False when the world does not let it happen."""
+        back = {"left": "right", "right": "left", "up": "down", "down": "up"}[direction]
+        dx, dy = DIRECTIONS[direction]
+        pocket = ((entrance[0] + dx, entrance[1] + dy), (entrance[0] + 2 * dx, entrance[1] + 2 * dy))
+        for _ in range(3 * NOOK_RADIUS):
+            if self.scene.pos == entrance or self.env.done or self._left() <= 8:
+                break
+            enemy = self._adjacent_creature()
+            if enemy is not None:
+                self._fight(enemy)
+                continue
+            moves = self.scene.path_to(entrance)
+            if not moves:
+                break
+            self.primitive(f"move_{moves[0]}")
+        if self.scene.pos != entrance:
+            return False
+        for cell in pocket:
+            if self.env.done or self._left() <= 4:
+                break
+            enemy = self._adjacent_creature()
+            if enemy is not None and enemy != direction:
+                self._fight(enemy)
+            start = self.scene.pos
+            if self._facing() != direction:
+                self.primitive(f"move_{direction}")  # turns toward the stone
+            self.primitive("do")
+            if not self._open(cell):
+                break
+            self.primitive(f"move_{direction}")
+            if self.scene.pos == start:
+                break
+        if self.scene.pos == pocket[1] and not self.env.done and self._left() > 2:
+            self.primitive(f"move_{back}")
+            if self.env.player.inventory["stone"] > 0 and self._facing() == back and self.scene.pos == pocket[0]:
+                self.primitive("place_stone")
+        return self.scene.pos in pocket
 
     # ------------------------------------------------------------------ navigation
 

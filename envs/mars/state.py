@@ -15,9 +15,23 @@ Facts are returned sorted, so equal states give equal lists.
 
 from __future__ import annotations
 
+import math
+
 from .scene import CREATURE_KINDS, VIEW_HALF, Scene
 
 NIGHT_BELOW = 0.35
+DAY = 300
+"""Crafter's day length in steps (daylight as the engine computes it)."""
+
+
+def steps_to_night(step: int, horizon: int) -> int:
+    """Steps from ``step`` until daylight falls below NIGHT_BELOW: 0 at night, ``horizon + 1`` when
+    not within ``horizon`` steps (the clock the engine's ``_update_time`` follows)."""
+    for ahead in range(horizon + 1):
+        progress = ((step + ahead) / DAY) % 1 + 0.3
+        if 1 - abs(math.cos(math.pi * progress)) ** 3 < NIGHT_BELOW:
+            return ahead
+    return horizon + 1
 
 
 def facing_of(env) -> str:
