@@ -175,3 +175,33 @@ def test_a_cost_that_takes_all_when_fewer_are_held_gets_two_chance_rules():
     gate_text("\n".join(r.clause for r in rules.values()) + "\n")
     # one full loss is not enough
     assert not [c for c in effect_candidates(kills[:2]) if "_may_cost_" in c.rule.id]
+
+
+def test_an_action_never_seen_to_work_is_condemned_only_once_every_tool_was_held_at_a_failure():
+    bare = [T(i, ["has(stone,3)"], "collect(coal)", False) for i in range(1, 5)]
+    cands = failure_candidates(bare + [MAKE_PICKAXE], actions=["collect(coal)"])
+    assert [c.rule.id for c in cands] == ["r_collect_coal_lacks_wood_pickaxe_1"], "four failures, but never with the tool"
+    tried = bare + [T(9, ["has(wood_pickaxe,1)"], "collect(coal)", False)]
+    assert "r_collect_coal_always" in ids(failure_candidates(tried + [MAKE_PICKAXE], actions=["collect(coal)"]))
+
+
+def test_what_a_night_in_shelter_changes_gets_chance_rules_only():
+    nights = [T(i, ["has(drink,6)", "has(stone,2)"], "shelter", True, ["has(drink,2)", "has(stone,3)"]) for i in range(1, 5)]
+    rules = {c.rule.id: c for c in effect_candidates(nights)}
+    assert rules and all(c.rule.kind == "may" for c in rules.values()), sorted((c.rule.id, c.rule.kind) for c in rules.values())
+    assert "r_shelter_may_gains_stone_1" in rules
+    assert any(c.rule.kind == "effect" for c in effect_candidates(nights, ModeBias(chance_actions=())))
+
+
+def test_a_missing_tool_weighs_less_than_holding_too_much():
+    diamonds = [
+        T(1, ["has(coal,4)", "has(wood,5)"], "collect(diamond)", False),
+        T(2, ["has(coal,4)", "has(wood_pickaxe,1)"], "collect(diamond)", False),
+        T(3, ["has(coal,5)", "has(wood_pickaxe,1)"], "collect(diamond)", False),
+        T(4, ["has(coal,2)", "has(stone_pickaxe,1)"], "collect(diamond)", True, ["has(coal,2)", "has(stone_pickaxe,1)", "has(diamond,1)"]),
+    ]
+    make_stone_pickaxe = T(23, ["has(wood,1)", "has(stone,1)", "near(table)"], "make(stone_pickaxe)", True, ["has(stone_pickaxe,1)", "near(table)"])
+    cands = failure_candidates(diamonds + [MAKE_PICKAXE, make_stone_pickaxe], actions=["collect(diamond)"])
+    best = min(cands, key=lambda c: (-c.support, c.size, c.rule.id))
+    assert best.rule.id == "r_collect_diamond_lacks_stone_pickaxe_1", sorted((c.support, c.size, c.rule.id) for c in cands)
+    assert "r_collect_diamond_coal_ge_4" in ids(cands)

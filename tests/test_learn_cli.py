@@ -35,7 +35,9 @@ def test_learn_a_mars_world_offline(cli, tmp_path):
     assert len(data["iterations"]) == 2
     rules = load_rules(out)
     assert rules.header.world == "task"
-    assert any(r.kind == "fail" and not r.id.startswith("r_cs_") for r in rules.rules)
+    learnt = {r.id: r for r in rules.rules if not r.id.startswith("r_cs_")}
+    # nobody wrote it down: in Mars's task world mining stone gives a diamond
+    assert learnt["r_collect_stone_gains_diamond_1"].kind == "effect", sorted(learnt)
 
 
 def test_learn_refuses_a_missing_transition_file(cli, tmp_path):

@@ -241,3 +241,15 @@ def test_shelter_does_not_dig_where_creatures_walk_on_stone():
     skills.scene.observe(env)
     assert "stone" in env.world.walkable
     assert skills._burrow_site() is None
+
+
+def test_sleep_is_recorded_from_where_it_sleeps_after_taking_cover():
+    env, skills = _skills(ground="sand", radius=6, vitals=9)
+    for x in range(2, 6):
+        for y in range(-2, 3):
+            put(env, (x, y), "stone")
+    give(env, wood_pickaxe=1, energy=3)
+    skills.scene.observe(env)
+    t = skills.run("sleep").transition
+    assert t.success and t.steps > 5
+    assert "has(stone,1)" in t.before, "the pocket's two stones, less the one that closed it, are held before sleeping"

@@ -203,9 +203,9 @@ class Skills:
         return before, observation, f"move({direction})", outcome.success, info["event"], True
 
     def _do_sleep(self, _):
-        before, observation = self._snapshot()
         if self.env.player.inventory["energy"] < self.env.world.items["energy"].max:
             self._take_cover()
+        before, observation = self._snapshot()  # after the way to cover (a pocket dug gives stone)
         info = self.primitive("sleep")
         accepted = info["outcome"].success
         while accepted and self.env.player.sleeping and not self.env.done and self._left() > 0:

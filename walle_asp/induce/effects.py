@@ -86,10 +86,15 @@ def effect_candidates(transitions: Sequence[Transition], bias: ModeBias = ModeBi
         rows = rows_by_action[action]
         if len(rows) < MIN_OBSERVED:
             continue
-        out.extend(_inventory_effects(action, rows, drifting, background, total, passive_rate, learner))
+        chance_only = drifting | set(_items_changed(rows)) if action.split("(", 1)[0] in bias.chance_actions else drifting
+        out.extend(_inventory_effects(action, rows, chance_only, background, total, passive_rate, learner))
         out.extend(_capped_losses(action, rows, drifting, learner))
         out.extend(_fluent_effects(action, rows, bias, learner))
     return out
+
+
+def _items_changed(rows) -> set[str]:
+    return {_item(e) for b, a in rows for e in inventory_changes(b, a)}
 
 
 def _inventory_effects(action, rows, drifting, background, total, passive_rate, learner) -> list[Candidate]:

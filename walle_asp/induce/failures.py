@@ -148,7 +148,8 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     diamond that were held alike, the durable tool is the likelier requirement; plus one when it asks
     for an item not used up by this action that is no tool (a raw material, as likely to have been
     held by chance as needed); plus one when it reads a ``weak`` fluent, two when it reads the count of
-    a drifting item (a vital's level explains failures by coincidence). A conjunction of
+    a drifting item (a vital's level explains failures by coincidence); plus one when it blames
+    holding at least so many of an item (too much of something is seldom why an action fails). A conjunction of
     ``suspects`` (see :func:`_specific_where_ambiguous`) names one cause the data cannot single out
     and weighs as one literal."""
     entailed = all(lit.family == "lacks" and consumed.get(lit.subject) == lit.k for lit in literals)
@@ -156,7 +157,8 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     raw = any(lit.family == "lacks" and lit.subject not in roles.tools and lit.subject not in consumed for lit in literals)
     reads_weak = any(lit.family in ("holds", "absent") and lit.subject.split("(")[0] in weak for lit in literals)
     vital = 2 * any(lit.family in ("lacks", "holds_at_least") and lit.subject in roles.drifting for lit in literals)
-    return 3 * (1 if suspects and literals else len(literals)) + (0 if literals and entailed else 1) + unused_resource + raw + reads_weak + vital
+    excess = any(lit.family == "holds_at_least" and lit.subject not in roles.drifting for lit in literals)
+    return 3 * (1 if suspects and literals else len(literals)) + (0 if literals and entailed else 1) + unused_resource + raw + reads_weak + vital + excess
 
 
 def _consumed(views: Sequence[StateView], transitions: Sequence[Transition], idx: Sequence[int]) -> dict[str, int]:
@@ -230,8 +232,10 @@ def _enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items,
 
 
 def _missing_tools(views, fail_idx, fail_mask, roles: ItemRoles, bias: ModeBias) -> list[tuple[tuple[Literal, ...], int, bool]]:
-    """An action never seen to succeed, failed too few times to be condemned outright: the tools
-    missing at every failure, as one conjunction of suspects (it fails until one of them is held)."""
+    """An action never seen to succeed: the tools missing at every failure, as one conjunction of
+    suspects (it fails until one of them is held). Only once every tool has been held at some
+    failure (none missing at all) is it condemned outright ("always fails"): until then it may be a
+    tool the player never brought."""
     missing = [Literal("lacks", tool, 1) for tool in sorted(roles.tools) if all(views[i].counts.get(tool, 0) < 1 for i in fail_idx)]
     return [(tuple(missing[: bias.max_specific_literals]), fail_mask, True)] if missing else []
 
@@ -264,11 +268,12 @@ def failure_candidates(
         ok_mask = sum(1 << p for p, i in enumerate(idx) if transitions[i].success)
         found: list[tuple[tuple[Literal, ...], int, bool]] = []
         consumed = _consumed(views, transitions, idx)
-        if ok_mask == 0 and len(fail_pos) < bias.min_unexplained:
+        if ok_mask == 0:
             found = _missing_tools(views, [idx[p] for p in fail_pos], fail_mask, roles, bias)
-        else:
-            if ok_mask == 0:
+            if not found and len(fail_pos) >= bias.min_unexplained:
                 found.append(((), fail_mask, False))
+                found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision))
+        else:
             found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision))
         found.sort(key=lambda f: (-f[1].bit_count(), _weight(f[0], consumed, roles, f[2], bias.weak_fluent_names), [lit.sort_key for lit in f[0]]))
         argument = _argument(action) if bias.lift else None
