@@ -189,3 +189,34 @@ def test_no_collect_goal_past_the_inventory_cap():
     goals = planner.goals(full, set())
     assert "have(wood,3)" in goals
     assert not [g for g in goals if g.startswith("have(drink,")]
+
+
+def test_a_make_held_back_by_one_believed_need_is_tried_once_before_paying_for_it():
+    run = AgentRun(AgentSpec(kind="walle"), "task", steps=50, seed=0)
+    run.skills.begin_episode(1, 0)
+    planner = run._proposer()
+    assert "furnace" in planner.book.nearby["make(iron_pickaxe)"], "common sense: iron tools need a furnace too"
+    ready = ["has(wood,1)", "has(coal,1)", "has(iron,1)", "has(health,9)", "near(table)", "near(grass)"]
+    assert run._belief_probe(ready, planner) == "make(iron_pickaxe)"
+    assert run._belief_probe(ready, planner) != "make(iron_pickaxe)", "once per run"
+    fresh = AgentRun(AgentSpec(kind="walle"), "task", steps=50, seed=0)
+    fresh.skills.begin_episode(1, 0)
+    far = [f for f in ready if f != "near(table)"]
+    assert fresh._belief_probe(far, fresh._proposer()) != "make(iron_pickaxe)", "two things short: no probe"
+
+
+def test_an_episode_goes_on_when_every_chosen_skill_takes_no_step(monkeypatch):
+    from walle_asp.agents.mpc import MPC, Decision
+    from walle_asp.envs.mars.state import facing_of
+
+    run = AgentRun(AgentSpec(kind="prior"), "default", steps=40, seed=0)
+    calls = []
+
+    def decide(self, facts, unlocked, blocked, hurt=False):
+        calls.append(1)
+        assert len(calls) < 2000, "the episode stopped moving"
+        return Decision(f"go_to({facing_of(run.env)})", "test: already facing it", 1)  # succeeds in no step
+
+    monkeypatch.setattr(MPC, "decide", decide)
+    result = run.episode(0)
+    assert result.steps == 40 or result.died

@@ -44,6 +44,8 @@ AGENT_KINDS = ("prior", "walle", "oracle")
 FRONTIER_STEPS = 8
 BLOCK_STEPS = 40
 SAFE_HEALTH = 5
+MAX_IDLE = 8
+"""Skills in a row that took no step (a go_to already facing its target) before a noop lets time pass."""
 """Experiments (actions tried only to learn what they do) wait until health is at least this."""
 SUDDEN_LOSS = 3
 """A loss of at least this much health in the step that enters new ground is blamed on it."""
@@ -179,6 +181,7 @@ class AgentRun:
         self.kg: KnowledgeGraph | None = None
         self._rebuild([])
         self.tried: set[str] = set()
+        self.probed: set[str] = set()
         self.succeeded: set[str] = set()
         self.richest_failure: dict[str, Counter] = {}
         """Per action that never succeeded: the most of each item held at any of its failures."""
@@ -267,6 +270,7 @@ class AgentRun:
         mispredicted_since = 0
         actions = fails = predicted_failures = mispredictions = 0
         last_health = _count(facts, "health")
+        idle = 0
         while not self.env.done and self.env.step_count < self.steps:
             now = self.env.step_count
             blocked = {a for a, until in blocked_until.items() if until > now}
@@ -275,9 +279,12 @@ class AgentRun:
             if isinstance(planner, Planner):
                 planner.stock = self._stock_for_retries(planner) if curious else {}
             retry = self._achievement_retry(facts, planner) if curious else None
+            why = "again, with more"
+            if retry is None and curious and isinstance(planner, Planner):
+                retry, why = self._belief_probe(facts, planner), "before paying for what it is believed to need"
             decision = mpc.decide(facts, self.env.engine.unlocked, blocked, hurt=health < last_health)
             if retry is not None and not decision.goal.startswith("survive"):
-                decision = replace(decision, action=retry, goal=f"experiment: {retry} again, with more", predicted_ok=None)
+                decision = replace(decision, action=retry, goal=f"experiment: {retry} {why}", predicted_ok=None)
             last_health = health
             predicted_failures += len(decision.feedback)
             action = decision.action
@@ -294,6 +301,14 @@ class AgentRun:
                     break
                 raise
             t = result.transition
+            if result.steps == 0:
+                blocked_until[t.action] = max(blocked_until.get(t.action, 0), now + BLOCK_STEPS)  # done again, it would change nothing
+                idle += 1
+                if idle >= MAX_IDLE and not self.env.done:
+                    self.skills.primitive("noop")  # nothing chosen takes a step: let time pass
+                    idle = 0
+            else:
+                idle = 0
             planner.observe(t.action, t.success, _gained(t))
             actions += 1
             self.tried.add(t.action)
@@ -478,6 +493,24 @@ class AgentRun:
                 self.stock_rounds[action] += 1
                 self.stock_since[action] = self.env.step_count
                 self._raise_richest(action, facts)
+                return action
+        return None
+
+    def _belief_probe(self, facts: Sequence[str], planner: Planner) -> str | None:
+        """A make not yet unlocked and never tried in this run that the beliefs hold back by one
+        station only, every item at hand and another station near: tried once before that station
+        is paid for (a furnace of four iron that the make never needed)."""
+        view = View.of(facts)
+        for achievement in planner.achievements:
+            kind, _, what = achievement.partition("_")
+            action = f"{kind}({what})"
+            if kind != "make" or achievement in self.env.engine.unlocked or action in self.probed or action in self.tried:
+                continue
+            short = [i for i, k in planner.book.needed(action).items() if view.count(i) < k]
+            away = [s for s in planner.book.nearby.get(action, ()) if not view.has(f"near({s})")]
+            present = [s for s in planner.book.nearby.get(action, ()) if view.has(f"near({s})")]
+            if not short and len(away) == 1 and present:
+                self.probed.add(action)
                 return action
         return None
 
