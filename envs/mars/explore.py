@@ -96,11 +96,11 @@ EVADE = "evade"
 EXPLORE = "explore"
 """What the goal planner answers when what it needs is not on the map seen so far."""
 RESERVE = 4
+"""Steps kept back at the end of an episode, so that no skill is cut short by the budget."""
 APPROACH_KEEP = 2
 """Moves of a collect's walk left to the skill itself (see Explorer._approach)."""
 MAX_IDLE = 8
 """Choices in a row that moved nothing before a noop lets time pass (so every episode ends)."""
-"""Steps kept back at the end of an episode, so that no skill is cut short by the budget."""
 
 
 def episode_seed(seed: int, episode: int) -> int:

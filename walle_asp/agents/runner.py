@@ -44,9 +44,9 @@ AGENT_KINDS = ("prior", "walle", "oracle")
 FRONTIER_STEPS = 8
 BLOCK_STEPS = 40
 SAFE_HEALTH = 5
+"""Experiments (actions tried only to learn what they do) wait until health is at least this."""
 MAX_IDLE = 8
 """Skills in a row that took no step (a go_to already facing its target) before a noop lets time pass."""
-"""Experiments (actions tried only to learn what they do) wait until health is at least this."""
 SUDDEN_LOSS = 3
 """A loss of at least this much health in the step that enters new ground is blamed on it."""
 CHRONIC_ENTRIES = 4

@@ -86,7 +86,7 @@ def effect_candidates(transitions: Sequence[Transition], bias: ModeBias = ModeBi
         rows = rows_by_action[action]
         if len(rows) < MIN_OBSERVED:
             continue
-        chance_only = drifting | set(_items_changed(rows)) if action.split("(", 1)[0] in bias.chance_actions else drifting
+        chance_only = drifting | _items_changed(rows) if action.split("(", 1)[0] in bias.chance_actions else drifting
         out.extend(_inventory_effects(action, rows, chance_only, background, total, passive_rate, learner))
         out.extend(_capped_losses(action, rows, drifting, learner))
         out.extend(_fluent_effects(action, rows, bias, learner))
