@@ -6,8 +6,10 @@ import pytest
 
 from walle_asp.align import AlignConfig, Aligner, align, cover_rate
 from walle_asp.consistency import check
-from walle_asp.records import Transition
+from walle_asp.records import RuleSet, Transition
 from walle_asp.rulefile import gate_text
+
+NO_PRIOR = RuleSet(rules=())
 
 PRIOR = gate_text("""
 % r_cs_table_wood: a table needs 2 wood (common sense; wrong in this world)
@@ -139,3 +141,22 @@ fails(r_cs_plant_where,T) :- occurs(T,place(plant)), holds(T,facing(M)), not cs_
     water = Transition(id="t4", before=["facing(water)", "has(sapling,1)"], action="place(plant)", success=False, after=["facing(water)"])
     report = check([aligner.model], seen + [water], explain=False)
     assert not report.mispredicted
+
+
+def test_a_certain_cost_entails_the_requirement_no_failure_showed():
+    def furnace(i, iron, ok):
+        after = [f"has(iron,{iron - 4})", "near(furnace)"] if ok and iron > 4 else (["near(furnace)"] if ok else [f"has(iron,{iron})"])
+        return Transition(id=f"t{i}", before=[f"has(iron,{iron})", "facing(grass)"], action="place(furnace)", success=ok, after=after)
+
+    placed = [furnace(1, 4, True), furnace(2, 6, True), furnace(3, 5, True)]
+    model = align([placed], NO_PRIOR, AlignConfig()).ruleset
+    rules = {r.id: r for r in model.rules}
+    assert "r_place_furnace_loses_iron_4" in rules, sorted(rules)
+    need = rules["r_place_furnace_lacks_iron_4"]
+    assert need.kind == "fail" and "it uses 4" in need.gloss
+    report = check([model], [furnace(9, 3, False), furnace(10, 7, True)], explain=False)
+    assert report.accuracy == 1.0, report.mispredicted
+    # a success with fewer than the cost refutes what it entailed
+    cheap = Transition(id="t4", before=["has(iron,2)", "facing(grass)"], action="place(furnace)", success=True, after=["near(furnace)"])
+    kept = {r.id for r in align([placed + [cheap]], NO_PRIOR, AlignConfig()).ruleset.rules}
+    assert "r_place_furnace_lacks_iron_4" not in kept

@@ -29,8 +29,8 @@ from .consistency import check, fire_table
 from .errors import RuleFileError
 from .induce.effects import effect_candidates
 from .induce.failures import Candidate as Proposal
-from .induce.failures import failure_candidates
-from .induce.literals import ModeBias
+from .induce.failures import clause_for, failure_candidates, rule_id
+from .induce.literals import Literal, ModeBias
 from .records import CheckReport, Provenance, Rule, RuleFileHeader, RuleSet, Transition
 from .rulefile import format_ruleset, gate_text, sort_rules
 from .selection import Candidate, SelectionProblem, select
@@ -168,6 +168,36 @@ _NEEDS = re.compile(r"^fails\(r_[a-z0-9_]+,T\) :- occurs\(T,(?P<action>[a-z_]+\(
 _EFFECT_KEY = re.compile(r"^(?:effect|may)\(r_[a-z0-9_]+,T,(?P<effect>.+)\) :- occurs\(T,(?P<action>[^)]*\)?)\)")
 
 
+def _entailed_needs(rules: Sequence[Rule]) -> list[Rule]:
+    """What a certain cost entails: an action that always uses K of an item fails with fewer (a
+    furnace of four iron is not placed with three), where no rule already says so (the caller keeps
+    only those no transition contradicts)."""
+    needs = {(m["action"], m["item"]): int(m["k"]) for r in rules if r.kind == "fail" and (m := _NEEDS.match(r.clause))}
+    ids = {r.id for r in rules}
+    out = []
+    for rule in rules:
+        match = _USES.match(rule.clause) if rule.kind == "effect" else None
+        if match is None:
+            continue
+        action, item, k = match["action"], match["item"], int(match["k"])
+        if needs.get((action, item), 0) >= k:
+            continue
+        literal = Literal("lacks", item, k)
+        rid = rule_id(action, [literal], False)
+        if rid in ids:
+            continue
+        ids.add(rid)
+        needs[(action, item)] = k
+        out.append(Rule(
+            id=rid,
+            kind="fail",
+            clause=clause_for(rid, action, [literal]),
+            gloss=f"{action} fails with fewer than {k} {item} (it uses {k}: {rule.id})",
+            provenance=Provenance(learner="symbolic"),
+        ))
+    return out
+
+
 def _effect_key(rule: Rule) -> tuple[str, str] | None:
     match = _EFFECT_KEY.match(rule.clause)
     return (match["action"], match["effect"]) if match else None
@@ -281,6 +311,11 @@ class Aligner:
         # 7. the new model. An effect rule of the prior guarded by "not failed(T)" may only now fire
         # (a failure rule that hid it was refuted): effect rules are judged again in the new model.
         rules = survivors + selected_rules + effect_rules
+        entailed = _entailed_needs(rules)
+        if entailed:
+            report = check([self._ruleset(rules), RuleSet(rules=tuple(entailed))], buffer, explain=False)
+            refuted = {r.id for r in report.rules if r.contradicts or r.refuted}
+            rules += [r for r in entailed if r.id not in refuted]
         final_report = check([self._ruleset(rules)], buffer, explain=False)
         wrong = {r.id for r in final_report.rules if (r.contradicts or r.refuted) and r.kind in ("effect", "may")}
         if wrong:
