@@ -186,6 +186,13 @@ def test_go_to_fights_aside_a_creature_that_alone_blocks_the_way():
     assert "facing(table)" in t.after
 
 
+def _stone_block(env) -> None:
+    """Four columns of stone, five high, from two cells right of the player."""
+    for x in range(2, 6):
+        for y in range(-2, 3):
+            put(env, (x, y), "stone")
+
+
 def _nightfall(env) -> None:
     env.engine.step_count = 170  # crafter's first night: daylight below NIGHT_BELOW from step 161
     env.engine._update_time()
@@ -193,9 +200,7 @@ def _nightfall(env) -> None:
 
 def test_shelter_digs_a_pocket_into_stone_closes_it_and_sleeps_sealed():
     env, skills = _skills(ground="sand", radius=6, vitals=9)
-    for x in range(2, 6):
-        for y in range(-2, 3):
-            put(env, (x, y), "stone")
+    _stone_block(env)
     give(env, wood_pickaxe=1, energy=5)
     _nightfall(env)
     skills.scene.observe(env)
@@ -235,9 +240,7 @@ def test_sealed_means_no_open_way_out():
 
 def test_shelter_does_not_dig_where_creatures_walk_on_stone():
     env, skills = _skills(name="terrain_survival", radius=6, vitals=9)
-    for x in range(2, 6):
-        for y in range(-2, 3):
-            put(env, (x, y), "stone")
+    _stone_block(env)
     skills.scene.observe(env)
     assert "stone" in env.world.walkable
     assert skills._burrow_site() is None
@@ -245,9 +248,7 @@ def test_shelter_does_not_dig_where_creatures_walk_on_stone():
 
 def test_sleep_is_recorded_from_where_it_sleeps_after_taking_cover():
     env, skills = _skills(ground="sand", radius=6, vitals=9)
-    for x in range(2, 6):
-        for y in range(-2, 3):
-            put(env, (x, y), "stone")
+    _stone_block(env)
     give(env, wood_pickaxe=1, energy=3)
     skills.scene.observe(env)
     t = skills.run("sleep").transition

@@ -168,42 +168,33 @@ _NEEDS = re.compile(r"^fails\(r_[a-z0-9_]+,T\) :- occurs\(T,(?P<action>[a-z_]+\(
 _EFFECT_KEY = re.compile(r"^(?:effect|may)\(r_[a-z0-9_]+,T,(?P<effect>.+)\) :- occurs\(T,(?P<action>[^)]*\)?)\)")
 
 
-def _entailed_needs(rules: Sequence[Rule]) -> dict[str, Rule]:
+def _entailed_needs(rules: Sequence[Rule]) -> list[tuple[Rule, str]]:
     """What a certain cost entails: an action that always uses K of an item fails with fewer (a
-    furnace of four iron is not placed with three), where no rule already says so. Maps the id of
-    each requirement to the cost rule it comes from (the caller keeps only those no transition
-    contradicts, and drops one with its cost)."""
+    furnace of four iron is not placed with three), where no rule already says so. Each requirement
+    comes with the id of its cost rule (the caller keeps only those no transition contradicts, and
+    drops one with its cost)."""
     needs = {(m["action"], m["item"]): int(m["k"]) for r in rules if r.kind == "fail" and (m := _NEEDS.match(r.clause))}
     ids = {r.id for r in rules}
-    out: dict[str, Rule] = {}
+    out = []
     for rule in rules:
         match = _USES.match(rule.clause) if rule.kind == "effect" else None
         if match is None:
             continue
         action, item, k = match["action"], match["item"], int(match["k"])
-        if needs.get((action, item), 0) >= k:
-            continue
-        rid = rule_id(action, [Literal("lacks", item, k)], False)
-        if rid in ids:
+        literal = Literal("lacks", item, k)
+        rid = rule_id(action, [literal], False)
+        if needs.get((action, item), 0) >= k or rid in ids:
             continue
         ids.add(rid)
         needs[(action, item)] = k
-        out[rid] = rule
-    return out
-
-
-def _entailed_rules(entailed: dict[str, Rule]) -> list[Rule]:
-    out = []
-    for rid, cost in entailed.items():
-        match = _USES.match(cost.clause)
-        action, item, k = match["action"], match["item"], int(match["k"])
-        out.append(Rule(
+        need = Rule(
             id=rid,
             kind="fail",
-            clause=clause_for(rid, action, [Literal("lacks", item, k)]),
-            gloss=f"{action} fails with fewer than {k} {item} (it uses {k}: {cost.id})",
+            clause=clause_for(rid, action, [literal]),
+            gloss=f"{action} fails with fewer than {k} {item} (it uses {k}: {rule.id})",
             provenance=Provenance(learner="symbolic"),
-        ))
+        )
+        out.append((need, rule.id))
     return out
 
 
@@ -322,13 +313,13 @@ class Aligner:
         rules = survivors + selected_rules + effect_rules
         entailed = _entailed_needs(rules)
         if entailed:
-            report = check([self._ruleset(rules), RuleSet(rules=tuple(_entailed_rules(entailed)))], buffer, explain=False)
+            report = check([self._ruleset(rules), RuleSet(rules=tuple(need for need, _ in entailed))], buffer, explain=False)
             refuted = {r.id for r in report.rules if r.contradicts or r.refuted}
-            entailed = {rid: cost for rid, cost in entailed.items() if rid not in refuted}
-            rules += _entailed_rules(entailed)
+            entailed = [(need, cost) for need, cost in entailed if need.id not in refuted]
+            rules += [need for need, _ in entailed]
         final_report = check([self._ruleset(rules)], buffer, explain=False)
         wrong = {r.id for r in final_report.rules if (r.contradicts or r.refuted) and r.kind in ("effect", "may")}
-        wrong |= {rid for rid, cost in entailed.items() if cost.id in wrong}  # a requirement goes with its refuted cost
+        wrong |= {need.id for need, cost in entailed if cost in wrong}  # a requirement goes with its refuted cost
         if wrong:
             rules = [r for r in rules if r.id not in wrong]
             survivors = [r for r in survivors if r.id not in wrong]

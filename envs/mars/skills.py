@@ -61,6 +61,7 @@ MAX_WAITS = 8
 MAX_PUSHES = 2
 """Creatures a navigation fights aside when they stand in its way and will not move."""
 CREATURES = ("cow", "zombie", "skeleton")
+OPPOSITE = {"left": "right", "right": "left", "up": "down", "down": "up"}
 EATABLE_TARGETS = CREATURES + ("plant",)
 
 
@@ -374,7 +375,6 @@ class Skills:
     def _wall_up(self) -> None:
         """Place stones on open sides: the one faced, and any whose opposite side lets the player
         step out and back to face it."""
-        opposite = {"left": "right", "right": "left", "up": "down", "down": "up"}
         if "stone" in self.env.world.walkable:
             return  # creatures walk over stone here: a wall of it keeps nothing out
         for _ in range(4):
@@ -388,7 +388,7 @@ class Skills:
                 self.primitive("place_stone")
                 continue
             for d in sides:
-                back = opposite[d]
+                back = OPPOSITE[d]
                 if back in self._open_sides():
                     self.primitive(f"move_{back}")
                     if self.scene.pos != home and not self.env.done:
@@ -491,7 +491,7 @@ class Skills:
         stepping in after each, step back one (a move turns the player toward the entrance) and
         place a stone on it. True when in the pocket, even if not yet closed (the night's watch
         fights what comes and walls it up); False when the world does not let it happen."""
-        back = {"left": "right", "right": "left", "up": "down", "down": "up"}[direction]
+        back = OPPOSITE[direction]
         dx, dy = DIRECTIONS[direction]
         pocket = ((entrance[0] + dx, entrance[1] + dy), (entrance[0] + 2 * dx, entrance[1] + 2 * dy))
         for _ in range(3 * NOOK_RADIUS):

@@ -507,9 +507,9 @@ class AgentRun:
             if kind != "make" or achievement in self.env.engine.unlocked or action in self.probed or action in self.tried:
                 continue
             short = [i for i, k in planner.book.needed(action).items() if view.count(i) < k]
-            away = [s for s in planner.book.nearby.get(action, ()) if not view.has(f"near({s})")]
-            present = [s for s in planner.book.nearby.get(action, ()) if view.has(f"near({s})")]
-            if not short and len(away) == 1 and present:
+            stations = planner.book.nearby.get(action, ())
+            away = [s for s in stations if not view.has(f"near({s})")]
+            if not short and len(away) == 1 and len(stations) > 1:
                 self.probed.add(action)
                 return action
         return None
