@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import importlib
+
 import pytest
 
 from walle_asp.consistency import check
@@ -127,3 +129,91 @@ def test_a_collect_walks_unrecorded_up_to_its_material():
     assert collects
     # the skill's own steps: at most the moves left to it, a turn and the collect
     assert max(t.steps for t in collects) <= APPROACH_KEEP + 3, [(t.action, t.steps) for t in collects if t.steps > APPROACH_KEEP + 3]
+
+
+def test_a_collect_is_left_open_until_what_it_needs_is_pinned_down():
+    from walle_asp.envs.mars.explore import Explorer
+
+    explorer = Explorer(load_world("default"), seed=0, steps=100)
+    none, pickaxe, both = frozenset(), frozenset({"wood_pickaxe"}), frozenset({"wood_pickaxe", "wood_sword"})
+    assert explorer._open("collect(stone)", none), "never tried: anything may happen"
+    explorer.outcomes["collect(stone)"] = [(both, True)]
+    assert explorer._open("collect(stone)", none) and explorer._open("collect(stone)", pickaxe), "either tool may be the one it needs"
+    assert not explorer._open("collect(stone)", both), "every tool held at a success is held: it succeeds"
+    explorer.outcomes["collect(stone)"].append((none, False))
+    assert not explorer._open("collect(stone)", none), "it failed holding nothing"
+    assert explorer._open("collect(stone)", pickaxe)
+    explorer.outcomes["collect(stone)"].append((pickaxe, True))
+    assert not explorer._open("collect(stone)", pickaxe)
+    assert explorer._open("collect(stone)", frozenset({"wood_sword"})), "the sword alone was never tried"
+
+
+def test_the_explorer_tries_a_collect_before_the_tools_it_was_only_seen_with():
+    from test_mars_support import put, stage
+
+    from walle_asp.envs.mars.explore import Explorer
+
+    explorer = Explorer(load_world("default"), seed=0, steps=400)
+    explorer._begin(0)
+    stage(explorer.env, ground="grass", radius=5, vitals=9)
+    put(explorer.env, (2, 0), "stone")
+    explorer.scene.reset()
+    explorer.scene.observe(explorer.env)
+    explorer.outcomes["collect(stone)"] = [(frozenset({"wood_pickaxe"}), True)]
+    explorer.outcomes["collect(grass)"] = [(frozenset(), True)]
+    assert explorer._experiment() == "collect(stone)", "held nothing, stone was seen mined only with a pickaxe"
+    assert explorer._experiment() is None, "one trial per tool set"
+    explorer.env.player.inventory["wood_pickaxe"] = 1
+    assert explorer._experiment() is None, "with a pickaxe it is known to succeed"
+
+
+def _staged_explorer(world="default", **stage_args):
+    from test_mars_support import stage
+
+    from walle_asp.envs.mars.explore import Explorer
+
+    explorer = Explorer(load_world(world), seed=0, steps=1000)
+    explorer._begin(0)
+    stage(explorer.env, **stage_args)
+    explorer.scene.reset()
+    explorer.scene.observe(explorer.env)
+    return explorer
+
+
+def test_at_dusk_the_explorer_walks_to_where_it_can_dig_in_and_waits():
+    from test_mars_support import put
+
+    ex = importlib.import_module("walle_asp.envs.mars.explore")
+
+    explorer = _staged_explorer(ground="grass", radius=6, vitals=9)
+    for x in range(2, 5):
+        for y in range(-3, 4):
+            put(explorer.env, (x, y), "stone")
+    explorer.scene.observe(explorer.env)
+    explorer.env.engine.step_count = 100  # the first night falls at step 161
+    assert explorer._survival() is None, "too early to go"
+    explorer.env.engine.step_count = 155
+    step = explorer._survival()
+    assert isinstance(step, ex.Walk) and step.then == ex.WAIT and step.moves
+    explorer._act()
+    assert explorer._survival() == ex.WAIT, "at the entrance, it waits for the dark"
+
+
+def test_a_hungry_explorer_walks_toward_a_cow_too_far_to_chase(monkeypatch):
+    from test_mars_support import spawn
+
+    ex = importlib.import_module("walle_asp.envs.mars.explore")
+
+    explorer = _staged_explorer(ground="grass", radius=6, vitals=9)
+    explorer.env.player.inventory["food"] = 2
+    spawn(explorer.env, "cow", (4, 2))
+    explorer.scene.observe(explorer.env)
+    monkeypatch.setattr(ex, "CHASE", 3)
+    step = explorer._survival()
+    assert isinstance(step, ex.Walk) and step.then == "eat(cow)" and step.moves
+    monkeypatch.setattr(ex, "CHASE", 12)
+    assert explorer._survival() == "eat(cow)"
+    explorer.env.engine.world.remove(explorer.env.engine.world[(int(explorer.env.player.pos[0]) + 4, int(explorer.env.player.pos[1]) + 2)][1])
+    explorer.scene.observe(explorer.env)
+    explorer.env.player.inventory["food"] = 1
+    assert isinstance(explorer._survival(), ex.Seek), "no food in sight: look for it"

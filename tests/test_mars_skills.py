@@ -254,3 +254,45 @@ def test_sleep_is_recorded_from_where_it_sleeps_after_taking_cover():
     t = skills.run("sleep").transition
     assert t.success and t.steps > 5
     assert "has(stone,1)" in t.before, "the pocket's two stones, less the one that closed it, are held before sleeping"
+
+
+def test_shelter_builds_a_pocket_of_placed_stones_where_none_can_be_dug():
+    env, skills = _skills(ground="sand", radius=6, vitals=9)
+    give(env, wood_pickaxe=1, stone=6, energy=5)
+    _nightfall(env)
+    skills.scene.observe(env)
+    assert skills._burrow_site() is None, "open sand all round: nothing to dig into"
+    t = skills.run("shelter").transition
+    assert t.success, t.feedback
+    assert env.player.inventory["stone"] < 6, "stones were placed"
+    assert "wake_up" in env.engine.unlocked, "it slept, which it does only sealed in"
+
+
+def test_no_pocket_is_built_that_the_player_could_not_mine_its_way_out_of():
+    env, skills = _skills(ground="sand", radius=6, vitals=9)
+    give(env, stone=6)
+    skills.scene.observe(env)
+    assert not skills._build_pocket(), "without a pickaxe the stones would be a prison"
+    assert env.player.inventory["stone"] == 6
+    give(env, wood_pickaxe=1, stone=5)
+    assert not skills._build_pocket(), "six open cells around two need six stones"
+    give(env, stone=6)
+    assert skills._build_pocket() and skills._sealed()
+
+
+def test_a_pocket_uses_what_already_walls_it():
+    env, skills = _skills(ground="sand", radius=6, vitals=9)
+    for offset in ((-1, -1), (0, -1), (1, -1), (-1, 0)):
+        put(env, offset, "tree")
+    give(env, wood_pickaxe=1, stone=3)
+    skills.scene.observe(env)
+    assert skills._build_pocket() and skills._sealed()
+    assert env.player.inventory["stone"] == 0, "trees on four sides leave three cells to wall"
+
+
+def test_a_shelter_goes_for_a_skeleton_that_shoots_along_its_row():
+    env, skills = _skills(ground="path", radius=6, vitals=9)
+    skeleton = spawn(env, "skeleton", (4, 0))
+    skills.scene.observe(env)
+    assert skills._engage_shooter()
+    assert skeleton.health <= 0 or skeleton not in env.engine.world.objects

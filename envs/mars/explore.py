@@ -93,6 +93,7 @@ action weighs this many times more (so that a drink seen only to succeed is also
 what it needs, and a collect seen only to fail is tried once the tool is held)."""
 SWORDS = ("wood_sword", "stone_sword", "iron_sword")
 EVADE = "evade"
+WAIT = "wait"
 EXPLORE = "explore"
 """What the goal planner answers when what it needs is not on the map seen so far."""
 RESERVE = 4
@@ -101,6 +102,14 @@ APPROACH_KEEP = 2
 """Moves of a collect's walk left to the skill itself (see Explorer._approach)."""
 MAX_IDLE = 8
 """Choices in a row that moved nothing before a noop lets time pass (so every episode ends)."""
+SITE_RADIUS = 40
+"""How far (in moves) a shelter site is sought at dusk."""
+DUSK_WAIT = 6
+"""Steps before dark at which the walk to the shelter site is to arrive."""
+EXPERIMENT = 0.6
+"""Chance, per choice, of trying a collect within reach whose outcome what was seen leaves open."""
+EXPERIMENT_MOVES = 8
+"""How far (in moves) an experiment's material may lie."""
 
 
 def episode_seed(seed: int, episode: int) -> int:
@@ -126,6 +135,9 @@ class Explorer:
         self.scene = Scene(self.env.engine.area, beliefs=self.beliefs, learn_materials=True)
         self.skills = Skills(self.env, self.scene, run_seed=seed)
         self.seen: Counter = Counter()
+        # per collect or drink action: the tools held at each success and at each certain failure
+        self.outcomes: dict[str, list[tuple[frozenset[str], bool]]] = {}
+        self.experimented: set[tuple[str, frozenset[str]]] = set()
         self.transitions: list[Transition] = []
         self.can_exist = _can_exist(world)
         self.habitats = _habitats(world)
@@ -178,7 +190,10 @@ class Explorer:
             if self.env.done:
                 return
             action = action.then
-        if isinstance(action, Seek):
+        if action == WAIT:
+            self.skills.primitive("noop")
+            self.used += 1
+        elif isinstance(action, Seek):
             self._explore_frontier(action.material)
         elif action == EXPLORE:
             self._explore_frontier()
@@ -190,6 +205,7 @@ class Explorer:
             self._approach(action)
             if self.env.done:
                 return
+            held = self._held()
             try:
                 result = self.skills.run(action, max_steps=self.left() - 1)
             except EnvError:
@@ -205,6 +221,8 @@ class Explorer:
                 self.shelter_failed_at = self.env.engine.step_count // 50
             self.transitions.append(t)
             self.seen[(t.action, t.success)] += 1
+            if t.action.startswith(("collect(", "drink(")) and (t.success or not t.stochastic):
+                self.outcomes.setdefault(t.action, []).append((held, t.success))
             if t.action.startswith("go_to(") and not t.success and t.stochastic:
                 self.cooling[t.action[len("go_to("):-1]] = self.used + COOLDOWN
             if result.steps == 0 and not t.success:
@@ -316,6 +334,10 @@ class Explorer:
         urgent = self._survival()
         if urgent is not None:
             return urgent
+        if self.rng.random() < EXPERIMENT:
+            trial = self._experiment()
+            if trial is not None:
+                return trial
         if self.rng.random() < (PURSUE if self._campaign() is None else CAMPAIGN_PURSUE):
             action = self._pursue()
             if _exploring(action):
@@ -364,12 +386,31 @@ class Explorer:
             for target in self._food_sources():
                 aim = "ripe_plant" if target == "plant" else target
                 if aim in reachable:
+                    plan = self.scene.plan(aim) if aim in CREATURES else None
+                    if plan is not None and len(plan.moves) > CHASE:
+                        return Walk(plan.moves[: len(plan.moves) - CHASE // 2], f"eat({target})")  # too far to chase: walk near first
                     return f"eat({target})"
+            if inv["food"] <= THIRSTY and self._food_sources():
+                return Seek(self._food_sources()[0])  # nothing to eat within reach: uncover more ground
         if inv["energy"] <= 3 and not (set(self.scene.visible.values()) & {"zombie", "skeleton"}):
             return "sleep"
         if 0 < to_night <= PREPARE:
-            return self._stones_for_the_night(to_night)
+            stones = self._stones_for_the_night(to_night)
+            if stones is not None:
+                return stones
+            return self._to_shelter(to_night)
         return None
+
+    def _to_shelter(self, to_night: int) -> Walk | str | None:
+        """At dusk, a walk to where the night's shelter can dig in, timed to arrive DUSK_WAIT steps
+        before dark, and a wait there: digging in takes a few steps, and in the dark zombies come."""
+        entrance = self.skills.shelter_site(SITE_RADIUS)
+        if entrance is None:
+            return None
+        moves = self.scene.path_to(entrance)
+        if moves is None or to_night > len(moves) + DUSK_WAIT:
+            return None
+        return Walk(tuple(moves), WAIT) if moves else WAIT
 
     def _stones_for_the_night(self, to_night: int) -> str | None:
         """A step toward the stones a shelter walls itself in with, when they can be had in time."""
@@ -489,6 +530,40 @@ class Explorer:
         options.append(("sleep", 0.25))
         weights = [w * self._novelty(a) / (1 + self.seen[(a, True)] + self.seen[(a, False)]) ** 0.5 for a, w in options]
         return self.rng.choices([a for a, _ in options], weights=weights)[0]
+
+    def _held(self) -> frozenset[str]:
+        """The tools held: what a collect requires is a tool (see generate.py)."""
+        return frozenset(t for t in MAKEABLE if self._have(t) > 0)
+
+    def _open(self, action: str, held: frozenset[str]) -> bool:
+        """Whether the outcome of ``action`` holding ``held`` is left open by what was seen, if
+        an action needs some set of items: not when every item held at all its successes is held
+        (it succeeds), nor when all that is held was held at a failure (it fails)."""
+        outcomes = self.outcomes.get(action, ())
+        successes = [h for h, ok in outcomes if ok]
+        if successes and frozenset.intersection(*successes) <= held:
+            return False
+        return not any(held <= h for h, ok in outcomes if not ok)
+
+    def _experiment(self) -> str | None:
+        """The nearest collect within EXPERIMENT_MOVES whose outcome holding what is held now
+        was never seen and is left open (see _open): tools are never lost, so the only time to
+        learn what a material does *not* need is before the tools are made."""
+        held = self._held()
+        best = None
+        for material in sorted(self._reachable()):
+            if material not in self.world.collect:
+                continue
+            action = self._collect_action(material)
+            if (action, held) in self.experimented or not self._open(action, held):
+                continue
+            length = self.skills.plan_length(_nav_target(action, self.scene))
+            if length is not None and length <= EXPERIMENT_MOVES and (best is None or length < best[0]):
+                best = (length, action)
+        if best is None or not self._affordable(best[1]):
+            return None
+        self.experimented.add((best[1], held))
+        return best[1]
 
     def _novelty(self, action: str) -> float:
         expected = self._expected(action)

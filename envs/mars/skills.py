@@ -57,6 +57,11 @@ NOOK_RADIUS = 12
 POCKET = 4
 """A shelter is sealed when the open cells linked to the player's number at most this, none held."""
 MORNING_WAIT = 60
+SHOOTER_RANGE = 5
+BUILD_RADIUS = 3
+"""How far (each way) from the player a pocket of placed stones may be built."""
+BUILD_CANDIDATES = 6
+BUILD_REPLANS = 4
 MAX_WAITS = 8
 MAX_PUSHES = 2
 """Creatures a navigation fights aside when they stand in its way and will not move."""
@@ -302,6 +307,8 @@ class Skills:
             if enemy is not None:
                 self._fight(enemy)
                 self._wall_up()
+            elif not self._sealed() and self._engage_shooter():
+                self._wall_up()
             elif self._sealed() and self.env.player.inventory["energy"] < self.env.world.items["energy"].max and not slept:
                 self.primitive("sleep")
                 slept = True
@@ -314,10 +321,13 @@ class Skills:
         return before, observation, "shelter", alive and not self.env.player.health <= 0, f"shelter: {'survived the night' if alive else 'died'}", True
 
     def _take_cover(self) -> None:
-        """Walk to the nearest known nook and wall up what can be walled (sleeping in the open is
-        how players die: a zombie hits a sleeper for 7)."""
+        """Dig in where stone allows (:meth:`_burrow`), else build a pocket of placed stones
+        (:meth:`_build_pocket`), else walk to the nearest known nook and wall up what can be walled
+        (sleeping in the open is how players die: a zombie hits a sleeper for 7)."""
         site = self._burrow_site()
         if site is not None and self._burrow(*site):
+            return
+        if self._build_pocket():
             return
         cell = self._nook()
         for move in (self.scene.path_to(cell) or ()) if cell is not None else ():
@@ -325,6 +335,150 @@ class Skills:
                 break
             self.primitive(f"move_{move}")
         self._wall_up()
+
+    def _build_pocket(self) -> bool:
+        """Wall in two cells with placed stones and end inside them, sealed: the six cells around
+        the pair that are open get a stone, the last one from inside (step to the far cell, step
+        back, which turns the player to the entrance, place). Planned by breadth-first search over
+        (position, facing, stones placed) near the player, replanned when the world does not do
+        what the plan expects (a creature in the way). Only where the player can mine its way out
+        in the morning. True when sealed in."""
+        for _ in range(BUILD_REPLANS):
+            if self.env.done or self._left() <= 2:
+                return False
+            enemy = self._adjacent_creature()
+            if enemy is not None:
+                self._fight(enemy)
+                continue
+            plan = self._pocket_plan()
+            if plan is None:
+                return False
+            for action, expect in plan:
+                if self.env.done or self._left() <= 1:
+                    return False
+                self.primitive(action)
+                if (self.scene.pos, self._facing()) != expect or (action == "place_stone" and self._open(self._cell(expect[1]))):
+                    break
+            else:
+                return self._sealed()
+        return False
+
+    def _engage_shooter(self) -> bool:
+        """Go for a creature whose arrows hurt that stands in line with the player within
+        SHOOTER_RANGE: waiting in an open nook is being shot. True when it was fought."""
+        px, py = self.scene.pos
+        shooters = {k for k, spec in self.env.world.npc_objects.items() if spec.arrowable and spec.arrow_damage_func < 0}
+        in_line = [
+            obj for obj in self.env.engine.world.objects
+            if getattr(obj, "semantic_kind", None) in shooters
+            and (int(obj.pos[0]) == px or int(obj.pos[1]) == py)
+            and abs(int(obj.pos[0]) - px) + abs(int(obj.pos[1]) - py) <= SHOOTER_RANGE
+        ]
+        if not in_line:
+            return False
+        kind = in_line[0].semantic_kind
+        for _ in range(2 * SHOOTER_RANGE):
+            if self.env.done or self._left() <= 1 or self._adjacent_creature() is not None:
+                break
+            plan = self.scene.plan(kind)
+            if plan is None or not plan.moves or len(plan.moves) > 2 * SHOOTER_RANGE:
+                break
+            self.primitive(f"move_{plan.moves[0]}")
+        enemy = self._adjacent_creature()
+        if enemy is None:
+            return False
+        self._fight(enemy)
+        return True
+
+    def _can_dig_out(self) -> bool:
+        rule = self.env.world.collect.get("stone")
+        inv = self.env.player.inventory
+        return (rule is not None and all(inv.get(i, 0) >= n for i, n in rule.require.items())
+                and rule.leaves.material in self.env.world.walkable)
+
+    def _pocket_plan(self) -> list[tuple[str, tuple[tuple[int, int], str]]] | None:
+        """The fewest primitives that seal the player into a two-cell pocket near it, each with the
+        (position, facing) it should leave; None when no pocket within BUILD_RADIUS can be built
+        with the stones held."""
+        world = self.env.engine.world
+        place = self.env.world.place.get("stone")
+        stones = self.env.player.inventory.get("stone", 0)
+        if place is None or stones <= 0 or "stone" in self.env.world.walkable or not self._can_dig_out():
+            return None
+        if set(place.uses) != {"stone"}:
+            return None
+        stones //= max(place.uses["stone"], 1)
+        harmful = {m for m, e in self.env.world.walkable_effect.items() if e.dieable or e.walk_health < 0}
+
+        def enterable(cell) -> bool:
+            if not self._inside(cell) or not self.scene.seen[cell]:
+                return False
+            material, obj = world[cell]
+            return material in self.env.world.walkable and material not in harmful and (obj is None or obj is self.env.player)
+
+        def placeable(cell) -> bool:
+            material, obj = world[cell]
+            return self._inside(cell) and material in place.where and obj is None
+
+        px, py = self.scene.pos
+        candidates = []
+        for hx in range(px - BUILD_RADIUS, px + BUILD_RADIUS + 1):
+            for hy in range(py - BUILD_RADIUS, py + BUILD_RADIUS + 1):
+                for dx, dy in DIRECTIONS.values():
+                    pair = ((hx, hy), (hx + dx, hy + dy))
+                    if not all(enterable(c) for c in pair):
+                        continue
+                    ring = {(c[0] + ox, c[1] + oy) for c in pair for ox, oy in DIRECTIONS.values()} - set(pair)
+                    if not all(self._inside(c) and self.scene.seen[c] for c in ring):
+                        continue
+                    holes = sorted(c for c in ring if self._open(c) or world[c][1] is not None)
+                    if not holes or len(holes) > stones or not all(placeable(c) for c in holes):
+                        continue
+                    candidates.append((len(holes), abs(hx - px) + abs(hy - py), pair, tuple(holes)))
+        candidates.sort()
+        for _, _, pair, holes in candidates[:BUILD_CANDIDATES]:
+            plan = self._search_pocket(pair, holes, enterable)
+            if plan is not None:
+                return plan
+        return None
+
+    def _search_pocket(self, pair, holes, enterable):
+        from collections import deque
+
+        index = {c: i for i, c in enumerate(holes)}
+        full = (1 << len(holes)) - 1
+        xs = [c[0] for c in pair + holes] + [self.scene.pos[0]]
+        ys = [c[1] for c in pair + holes] + [self.scene.pos[1]]
+        box = (min(xs) - 2, max(xs) + 2, min(ys) - 2, max(ys) + 2)
+        start = (self.scene.pos, self._facing(), 0)
+        back = {start: None}
+        todo = deque([start])
+        while todo:
+            state = todo.popleft()
+            pos, facing, placed = state
+            if placed == full and pos in pair:
+                plan = []
+                while back[state] is not None:
+                    state, action = back[state]
+                    plan.append(action)
+                plan.reverse()
+                return plan
+            for name, (dx, dy) in DIRECTIONS.items():
+                cell = (pos[0] + dx, pos[1] + dy)
+                blocked = cell in index and placed >> index[cell] & 1
+                moved = cell if (box[0] <= cell[0] <= box[1] and box[2] <= cell[1] <= box[3] and not blocked and enterable(cell)) else pos
+                following = (moved, name, placed)
+                if following not in back:
+                    back[following] = (state, (f"move_{name}", (moved, name)))
+                    todo.append(following)
+            dx, dy = DIRECTIONS[facing]
+            front = (pos[0] + dx, pos[1] + dy)
+            if front in index and not placed >> index[front] & 1:
+                following = (pos, facing, placed | 1 << index[front])
+                if following not in back:
+                    back[following] = (state, ("place_stone", (pos, facing)))
+                    todo.append(following)
+        return None
 
     def _creatures_near(self, radius: int = 4) -> bool:
         """Zombies linger after a night: wait for them to thin out before leaving a shelter."""
@@ -454,10 +608,16 @@ class Skills:
                 todo.append(cell)
         return True
 
-    def _burrow_site(self) -> tuple[tuple[int, int], str] | None:
-        """The nearest reachable cell E and direction d such that the two cells beyond E are seen
-        stone, walled in by seen cells creatures cannot enter: mined, they make a pocket that one
-        stone placed on E closes."""
+    def shelter_site(self, radius: int) -> tuple[int, int] | None:
+        """The entrance of the nearest place within ``radius`` moves where a shelter can dig in
+        (see :meth:`_burrow_site`): where to be when the night falls."""
+        site = self._burrow_site(radius)
+        return None if site is None else site[0]
+
+    def _burrow_site(self, radius: int = NOOK_RADIUS) -> tuple[tuple[int, int], str] | None:
+        """The nearest reachable cell E (at most ``radius`` moves away) and direction d such that
+        the two cells beyond E are seen stone, walled in by seen cells creatures cannot enter:
+        mined, they make a pocket that one stone placed on E closes."""
         import numpy as np
 
         if "stone" in self.env.world.walkable:
@@ -472,7 +632,7 @@ class Skills:
             return self._inside(cell) and bool(self.scene.seen[cell]) and world[cell][0] == "stone" and world[cell][1] is None
 
         best = None
-        for x, y in np.argwhere((dist >= 0) & (dist <= NOOK_RADIUS)):
+        for x, y in np.argwhere((dist >= 0) & (dist <= radius)):
             x, y = int(x), int(y)
             for d, (dx, dy) in DIRECTIONS.items():
                 first, second = (x + dx, y + dy), (x + 2 * dx, y + 2 * dy)
