@@ -205,3 +205,19 @@ def test_a_missing_tool_weighs_less_than_holding_too_much():
     best = min(cands, key=lambda c: (-c.support, c.size, c.rule.id))
     assert best.rule.id == "r_collect_diamond_lacks_stone_pickaxe_1", sorted((c.support, c.size, c.rule.id) for c in cands)
     assert "r_collect_diamond_coal_ge_4" in ids(cands)
+
+
+def test_a_missing_resource_weighs_less_than_the_ground_underfoot():
+    # survival_task: drinking water needs a sapling; the failures happened off the path, by chance
+    plant = T(30, ["has(sapling,2)", "facing(grass)"], "place(plant)", True, ["has(sapling,1)", "facing(plant)"])
+    water = [
+        T(31, ["has(sapling,1)", "on(path)"], "drink(water)", True),
+        T(32, ["has(sapling,2)", "on(path)"], "drink(water)", True),
+        T(33, ["on(grass)"], "drink(water)", False),
+        T(34, ["on(sand)"], "drink(water)", False),
+        T(35, ["on(grass)", "reachable(skeleton)"], "drink(water)", False),
+    ]
+    cands = {c.rule.id: c for c in failure_candidates(water + [plant], actions=["drink(water)"])}
+    need, ground = cands["r_drink_water_lacks_sapling_1"], cands["r_drink_water_no_on_path"]
+    assert need.support == ground.support == 3
+    assert need.size < ground.size

@@ -156,15 +156,18 @@ def test_the_explorer_tries_a_collect_before_the_tools_it_was_only_seen_with():
     explorer = Explorer(load_world("default"), seed=0, steps=400)
     explorer._begin(0)
     stage(explorer.env, ground="grass", radius=5, vitals=9)
-    put(explorer.env, (2, 0), "stone")
+    put(explorer.env, (4, 0), "stone")
     explorer.scene.reset()
     explorer.scene.observe(explorer.env)
     explorer.outcomes["collect(stone)"] = [(frozenset({"wood_pickaxe"}), True)]
     explorer.outcomes["collect(grass)"] = [(frozenset(), True)]
-    assert explorer._experiment() == "collect(stone)", "held nothing, stone was seen mined only with a pickaxe"
-    assert explorer._experiment() is None, "one trial per tool set"
+    assert explorer._experiment(1) is None, "farther than that"
+    assert explorer._last_chance("collect(tree)") == "collect(tree)"
+    assert explorer._last_chance("make(wood_pickaxe)") == "collect(stone)", "held nothing, stone was seen mined only with a pickaxe"
+    assert explorer._experiment(8) is None, "one trial per tool set"
     explorer.env.player.inventory["wood_pickaxe"] = 1
-    assert explorer._experiment() is None, "with a pickaxe it is known to succeed"
+    explorer.experimented.clear()
+    assert explorer._experiment(8) is None, "with a pickaxe it is known to succeed"
 
 
 def _staged_explorer(world="default", **stage_args):

@@ -100,6 +100,7 @@ RESERVE = 4
 """Steps kept back at the end of an episode, so that no skill is cut short by the budget."""
 APPROACH_KEEP = 2
 """Moves of a collect's walk left to the skill itself (see Explorer._approach)."""
+APPROACH_REPLANS = 4
 MAX_IDLE = 8
 """Choices in a row that moved nothing before a noop lets time pass (so every episode ends)."""
 SITE_RADIUS = 40
@@ -110,6 +111,8 @@ EXPERIMENT = 0.6
 """Chance, per choice, of trying a collect within reach whose outcome what was seen leaves open."""
 EXPERIMENT_MOVES = 8
 """How far (in moves) an experiment's material may lie."""
+EXPERIMENT_FAR = 20
+"""How far, when the next step makes a tool (the last chance to try without it)."""
 
 
 def episode_seed(seed: int, episode: int) -> int:
@@ -234,9 +237,14 @@ class Explorer:
         collecting needs, and the record is kept to the collect itself."""
         if not action.startswith(("collect(", "drink(")):
             return
-        plan = self.scene.plan(_target_of(action))
-        if plan is not None and len(plan.moves) > APPROACH_KEEP:
+        for _ in range(APPROACH_REPLANS):  # a walk stopped by a creature in the way plans around it
+            plan = self.scene.plan(_target_of(action))
+            if plan is None or len(plan.moves) <= APPROACH_KEEP or self.env.done:
+                return
+            used = self.used
             self._walk(plan.moves[:-APPROACH_KEEP])
+            if self.used == used:
+                return
 
     def _reachable(self) -> set[str]:
         """What the map memory can reach, less the targets a navigation just failed to reach."""
@@ -335,7 +343,7 @@ class Explorer:
         if urgent is not None:
             return urgent
         if self.rng.random() < EXPERIMENT:
-            trial = self._experiment()
+            trial = self._experiment(EXPERIMENT_MOVES)
             if trial is not None:
                 return trial
         if self.rng.random() < (PURSUE if self._campaign() is None else CAMPAIGN_PURSUE):
@@ -344,8 +352,16 @@ class Explorer:
                 if self._campaign() is not None or self.rng.random() < 0.5:
                     return action
             elif action is not None:
-                return action
-        return self._probe()
+                return self._last_chance(action)
+        return self._last_chance(self._probe())
+
+    def _last_chance(self, action: str | Walk | None) -> str | Walk | None:
+        """Before a tool is made, the collects whose outcome without it is still open, farther
+        afield (EXPERIMENT_FAR): once made, a tool is never lost."""
+        make = action.then if isinstance(action, Walk) else action
+        if isinstance(make, str) and make.startswith("make(") and _target_of(make) in MAKEABLE and not self._have(_target_of(make)):
+            return self._experiment(EXPERIMENT_FAR) or action
+        return action
 
     def _survival(self) -> str | None:
         inv = self.env.player.inventory
@@ -545,8 +561,8 @@ class Explorer:
             return False
         return not any(held <= h for h, ok in outcomes if not ok)
 
-    def _experiment(self) -> str | None:
-        """The nearest collect within EXPERIMENT_MOVES whose outcome holding what is held now
+    def _experiment(self, reach: int) -> str | None:
+        """The nearest collect within ``reach`` moves whose outcome holding what is held now
         was never seen and is left open (see _open): tools are never lost, so the only time to
         learn what a material does *not* need is before the tools are made."""
         held = self._held()
@@ -558,7 +574,7 @@ class Explorer:
             if (action, held) in self.experimented or not self._open(action, held):
                 continue
             length = self.skills.plan_length(_nav_target(action, self.scene))
-            if length is not None and length <= EXPERIMENT_MOVES and (best is None or length < best[0]):
+            if length is not None and length <= reach and (best is None or length < best[0]):
                 best = (length, action)
         if best is None or not self._affordable(best[1]):
             return None

@@ -147,7 +147,7 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     for a resource (an item some action uses up) that this action does not use: of a pickaxe and a
     diamond that were held alike, the durable tool is the likelier requirement; plus one when it asks
     for an item not used up by this action that is no tool (a raw material, as likely to have been
-    held by chance as needed); plus one when it reads a ``weak`` fluent, two when it reads the count of
+    held by chance as needed); plus three (a literal's worth) when it reads a ``weak`` fluent, two when it reads the count of
     a drifting item (a vital's level explains failures by coincidence); plus one when it blames
     holding at least so many of an item (too much of something is seldom why an action fails). A conjunction of
     ``suspects`` (see :func:`_specific_where_ambiguous`) names one cause the data cannot single out
@@ -155,7 +155,7 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     entailed = all(lit.family == "lacks" and consumed.get(lit.subject) == lit.k for lit in literals)
     unused_resource = any(lit.family == "lacks" and lit.subject in roles.spent and lit.subject not in consumed for lit in literals)
     raw = any(lit.family == "lacks" and lit.subject not in roles.tools and lit.subject not in consumed for lit in literals)
-    reads_weak = any(lit.family in ("holds", "absent") and lit.subject.split("(")[0] in weak for lit in literals)
+    reads_weak = 3 * any(lit.family in ("holds", "absent") and lit.subject.split("(")[0] in weak for lit in literals)
     vital = 2 * any(lit.family in ("lacks", "holds_at_least") and lit.subject in roles.drifting for lit in literals)
     excess = any(lit.family == "holds_at_least" and lit.subject not in roles.drifting for lit in literals)
     return 3 * (1 if suspects and literals else len(literals)) + (0 if literals and entailed else 1) + unused_resource + raw + reads_weak + vital + excess

@@ -42,9 +42,10 @@ class ModeBias(BaseModel):
     count_families: tuple[str, ...] = ("lacks", "holds_at_least")
     fluent_names: tuple[str, ...] | None = None
     excluded_fluent_names: tuple[str, ...] = ("known",)
-    weak_fluent_names: tuple[str, ...] = ("reachable", "sees")
-    """Fluents a failure rule may read at one more unit of size: what the agent's map happens to
-    show (a target reachable, a creature in sight) is rarely why an action fails."""
+    weak_fluent_names: tuple[str, ...] = ("reachable", "sees", "on")
+    """Fluents a failure rule may read at one literal's more size: what the agent's map happens to
+    show (a target reachable, a creature in sight) and the ground it stands on (which changes with
+    every step) explain failures by coincidence; a missing item, even a resource, is the likelier cause."""
     lift: bool = True
     min_support: int = 1
     min_unexplained: int = 3
