@@ -216,7 +216,3 @@ def test_a_hungry_explorer_walks_toward_a_cow_too_far_to_chase(monkeypatch):
     assert isinstance(step, ex.Walk) and step.then == "eat(cow)" and step.moves
     monkeypatch.setattr(ex, "CHASE", 12)
     assert explorer._survival() == "eat(cow)"
-    explorer.env.engine.world.remove(explorer.env.engine.world[(int(explorer.env.player.pos[0]) + 4, int(explorer.env.player.pos[1]) + 2)][1])
-    explorer.scene.observe(explorer.env)
-    explorer.env.player.inventory["food"] = 1
-    assert isinstance(explorer._survival(), ex.Seek), "no food in sight: look for it"

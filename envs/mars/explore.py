@@ -406,8 +406,6 @@ class Explorer:
                     if plan is not None and len(plan.moves) > CHASE:
                         return Walk(plan.moves[: len(plan.moves) - CHASE // 2], f"eat({target})")  # too far to chase: walk near first
                     return f"eat({target})"
-            if inv["food"] <= THIRSTY and self._food_sources():
-                return Seek(self._food_sources()[0])  # nothing to eat within reach: uncover more ground
         if inv["energy"] <= 3 and not (set(self.scene.visible.values()) & {"zombie", "skeleton"}):
             return "sleep"
         if 0 < to_night <= PREPARE:
