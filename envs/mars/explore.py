@@ -1,6 +1,6 @@
 """An informative exploration policy: transitions for learning a world's rules.
 
-Each episode interleaves three kinds of choice, all drawn from a seeded generator:
+Each episode interleaves four kinds of choice, all drawn from a seeded generator:
 
 * **goals**: a place, make or collect achievement, pursued through the world's tech tree
   (which material yields a missing item, which station must be near), so that actions are also
@@ -8,7 +8,10 @@ Each episode interleaves three kinds of choice, all drawn from a seeded generato
 * **probes**: a random action of a random kind (make, place, collect, drink, go_to, attack, eat,
   sleep) in whatever state the player is in, favouring the action terms seen least, so that
   actions are seen to *fail* where they should;
-* **survival**: drink, eat or sleep when a vital runs low, with sources the world says help.
+* **survival**: drink, eat or sleep when a vital runs low, with sources the world says help; at
+  dusk, a walk to where the shelter can dig in;
+* **experiments**: a collect whose outcome with the tools now held what was seen leaves open
+  (see ``Explorer._open``), tried while it is near, and farther afield before a tool is made.
 
 The policy is the recorder, not a learner: it reads the world's rules to steer (what gives an
 item, which materials kill or hurt when walked on, which it then avoids); the records hold only
@@ -94,6 +97,7 @@ what it needs, and a collect seen only to fail is tried once the tool is held)."
 SWORDS = ("wood_sword", "stone_sword", "iron_sword")
 EVADE = "evade"
 WAIT = "wait"
+"""What the survival rules answer at dusk by the shelter's site: an unrecorded noop."""
 EXPLORE = "explore"
 """What the goal planner answers when what it needs is not on the map seen so far."""
 RESERVE = 4
@@ -101,6 +105,7 @@ RESERVE = 4
 APPROACH_KEEP = 2
 """Moves of a collect's walk left to the skill itself (see Explorer._approach)."""
 APPROACH_REPLANS = 4
+"""Plans of a collect's walk, when a creature stops one (see Explorer._approach)."""
 MAX_IDLE = 8
 """Choices in a row that moved nothing before a noop lets time pass (so every episode ends)."""
 SITE_RADIUS = 40

@@ -20,7 +20,8 @@ Actions (terms, as in the shared vocabulary) and what success means:
   the plan, mark cells that refuse a move, replan; success = now facing X. It fails at once,
   deterministically, when X is not ``reachable``; a failure after that is marked ``stochastic``
   (the creatures or the map that defeated it are not in the facts).
-* ``shelter``: at night, wait it out in a nook (see :meth:`Skills._do_shelter`); marked
+* ``shelter``: at night, wait it out in a pocket dug into stone or built of placed stones, else
+  in a nook (see :meth:`Skills._do_shelter`); marked
   ``stochastic``: what the night brings is not in the facts.
 * primitives ``move(D)``, ``do``, ``noop``. A move's outcome depends on a cell the facts do not
   show, so it is marked ``stochastic``.
@@ -33,6 +34,7 @@ sleep: a skill whose first primitive is replaced stops there and fails.
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Callable
 
 import logging
@@ -58,10 +60,13 @@ POCKET = 4
 """A shelter is sealed when the open cells linked to the player's number at most this, none held."""
 MORNING_WAIT = 60
 SHOOTER_RANGE = 5
+"""How far along its row or column a skeleton is gone for while the shelter is not sealed."""
 BUILD_RADIUS = 3
 """How far (each way) from the player a pocket of placed stones may be built."""
 BUILD_CANDIDATES = 6
+"""Pockets (fewest stones, then nearest) searched for a plan before giving up on building."""
 BUILD_REPLANS = 4
+"""Plans a build may start when the world does not do what the last one expected."""
 MAX_WAITS = 8
 MAX_PUSHES = 2
 """Creatures a navigation fights aside when they stand in its way and will not move."""
@@ -391,6 +396,7 @@ class Skills:
         return True
 
     def _can_dig_out(self) -> bool:
+        """Whether mining a stone works now and leaves ground the player can step on."""
         rule = self.env.world.collect.get("stone")
         inv = self.env.player.inventory
         return (rule is not None and all(inv.get(i, 0) >= n for i, n in rule.require.items())
@@ -417,8 +423,10 @@ class Skills:
             return material in self.env.world.walkable and material not in harmful and (obj is None or obj is self.env.player)
 
         def placeable(cell) -> bool:
+            if not self._inside(cell):
+                return False
             material, obj = world[cell]
-            return self._inside(cell) and material in place.where and obj is None
+            return material in place.where and obj is None
 
         px, py = self.scene.pos
         candidates = []
@@ -442,9 +450,10 @@ class Skills:
                 return plan
         return None
 
-    def _search_pocket(self, pair, holes, enterable):
-        from collections import deque
-
+    def _search_pocket(self, pair, holes, enterable) -> list[tuple[str, tuple[tuple[int, int], str]]] | None:
+        """Breadth-first search over (position, facing, holes placed), moves kept within two cells
+        of the pocket, its holes and the player: the shortest plan that fills every hole and ends
+        in the pocket (None if there is none)."""
         index = {c: i for i, c in enumerate(holes)}
         full = (1 << len(holes)) - 1
         xs = [c[0] for c in pair + holes] + [self.scene.pos[0]]
