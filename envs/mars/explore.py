@@ -137,8 +137,7 @@ class Explorer:
         self.seed = seed
         self.steps = steps
         self.env = MarsEnv(world, render=render)
-        avoid = {m for m, e in world.walkable_effect.items() if e.dieable or e.walk_health < 0}
-        avoid &= set(world.walkable)
+        avoid = world.harmful_ground() & set(world.walkable)
         self.beliefs = Beliefs(walkable={"grass", "sand", "path"}, avoid=avoid)
         self.scene = Scene(self.env.engine.area, beliefs=self.beliefs, learn_materials=True)
         self.skills = Skills(self.env, self.scene, run_seed=seed)

@@ -414,7 +414,7 @@ class Skills:
         if set(place.uses) != {"stone"}:
             return None
         stones //= max(place.uses["stone"], 1)
-        harmful = {m for m, e in self.env.world.walkable_effect.items() if e.dieable or e.walk_health < 0}
+        harmful = self.env.world.harmful_ground()
 
         def enterable(cell) -> bool:
             if not self._inside(cell) or not self.scene.seen[cell]:

@@ -177,6 +177,10 @@ class World(Model):
         spec = self.items.get(item)
         return spec.max if spec else 0
 
+    def harmful_ground(self) -> set[str]:
+        """Materials whose walking effect kills or costs health."""
+        return {m for m, e in self.walkable_effect.items() if e.dieable or e.walk_health < 0}
+
     def drink_sources(self) -> tuple[str, ...]:
         return tuple(m for m in self.collect if m in self.drink)
 

@@ -275,9 +275,10 @@ def failure_candidates(
                 found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision))
         else:
             found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision))
-        found.sort(key=lambda f: (-f[1].bit_count(), _weight(f[0], consumed, roles, f[2], bias.weak_fluent_names), [lit.sort_key for lit in f[0]]))
+        weighed = [(literals, pos, _weight(literals, consumed, roles, suspects, bias.weak_fluent_names)) for literals, pos, suspects in found]
+        weighed.sort(key=lambda f: (-f[1].bit_count(), f[2], [lit.sort_key for lit in f[0]]))
         argument = _argument(action) if bias.lift else None
-        for literals, pos, suspects in found[: bias.max_candidates_per_action]:
+        for literals, pos, weight in weighed[: bias.max_candidates_per_action]:
             variants = [None]
             if argument is not None and literals and any(lit.mentions(argument) for lit in literals):
                 variants.append(argument)
@@ -293,5 +294,5 @@ def failure_candidates(
                     gloss=_gloss(action, literals, lift),
                     provenance=Provenance(learner=learner, support=pos.bit_count()),
                 )
-                out.append(Candidate(rule, _weight(literals, consumed, roles, suspects, bias.weak_fluent_names), pos.bit_count()))
+                out.append(Candidate(rule, weight, pos.bit_count()))
     return out
