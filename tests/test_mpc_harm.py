@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from walle_asp.agents.mpc import MPC
+from walle_asp.agents.mpc import MPC, SETTLED_SUPPORT
 from walle_asp.agents.planner import EXPLORE, Step
 from walle_asp.agents.runner import STOCK_ROUNDS, SUDDEN_LOSS, AgentRun, AgentSpec
 from walle_asp.rulefile import gate_text
@@ -159,6 +159,22 @@ effect(r_tree_wood,T,gained(wood,1)) :- occurs(T,collect(tree)), not failed(T).
     assert mpc.futile(facts, Step("collect(tree)", 1, "have(wood,2)")) is None
     assert mpc.futile(facts, Step("drink(lava)", 1, "survive: drink")) is None  # nothing known of it
     assert mpc.futile(facts, Step("attack(zombie)", 1, "survive: defend")) is None
+
+
+def test_a_learnt_effect_seen_a_few_times_does_not_yet_rule_out_other_gains():
+    def model(support: int) -> WorldModel:
+        rules = f"""\
+% r_tree_diamond: collect(tree) gains 1 diamond [support {support}, contradicts 0]
+effect(r_tree_diamond,T,gained(diamond,1)) :- occurs(T,collect(tree)), not failed(T).
+"""
+        return WorldModel([gate_text(rules, "r.lp")])
+
+    facts = ["has(health,9)", "facing(tree)"]
+    wood = Step("collect(tree)", 1, "have(wood,2)")
+    assert SETTLED_SUPPORT > 4
+    assert MPC(Scripted([]), model(4), rounds=3, lookahead=1).futile(facts, wood) is None  # wood may still come at even odds
+    assert MPC(Scripted([]), model(SETTLED_SUPPORT), rounds=3, lookahead=1).futile(facts, wood) == "no gain of wood"
+    assert MPC(Scripted([]), model(SETTLED_SUPPORT - 1), rounds=3, lookahead=1).futile(facts, wood) is None
 
 
 def test_ground_where_most_steps_cost_health_is_kept_off_unless_something_else_explains_it():

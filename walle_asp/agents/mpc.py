@@ -23,6 +23,10 @@ VITALS = ("health", "food", "drink", "energy")
 HARM_HEALTH = 2
 HARM_VITAL = 3
 VITAL_FLOOR = 3
+SETTLED_SUPPORT = 8
+"""Successes a learnt certain effect must rest on before what it leaves out is taken as never
+happening: a collect that gives wood or diamond at even odds shows only diamond four times in
+sixteen runs of four."""
 
 
 @dataclass
@@ -44,6 +48,7 @@ class MPC:
     judge_harm: bool = True
     _chance_of: tuple = field(default=(None, {}), init=False, repr=False)
     """(model, rule id -> chance of each possible-effect rule), read from the glosses once a model."""
+    _tentative_of: tuple = field(default=(None, frozenset()), init=False, repr=False)
 
     def decide(self, facts: list[str], unlocked: Iterable[str], blocked: set[str], hurt: bool = False) -> Decision:
         unlocked = set(unlocked)
@@ -103,8 +108,9 @@ class MPC:
             return None
         lost = gained = 0.0
         certain = False
-        for change, what, n, chance, sure in self._changes(facts, step.action):
-            certain |= sure
+        tentative = self._tentative()
+        for rule, change, what, n, chance, sure in self._changes(facts, step.action, with_rules=True):
+            certain |= sure and rule not in tentative
             if what == item and change in ("lost", "gained"):
                 amount = chance * (n if n is not None else 1)
                 if change == "lost":
@@ -117,17 +123,28 @@ class MPC:
             return f"{lost:g} {item} (not a gain of it)"
         return f"no gain of {item}" if certain else None
 
-    def _changes(self, facts: Iterable[str], action: str) -> list[tuple[str, str | None, int | None, float, bool]]:
+    def _changes(self, facts: Iterable[str], action: str, with_rules: bool = False) -> list[tuple]:
         """The model's predicted effects of ``action`` read once: (``lost``/``gained``/other, item,
-        amount when a number, chance (1 for a certain effect), certain)."""
+        amount when a number, chance (1 for a certain effect), certain), each led by its rule's id
+        when ``with_rules``."""
         chances = self._chances()
         out = []
         for rule, kind, term in self.model.effects(list(facts), action):
             chance = chances.get(rule, 1.0) if kind == "may" else 1.0
             change, _, inner = term.partition("(")
             item, n = inner[:-1].split(",") if change in ("lost", "gained") and inner.count(",") == 1 else (None, "")
-            out.append((change, item, int(n) if n.isdigit() else None, chance, kind == "effect"))
+            row = (change, item, int(n) if n.isdigit() else None, chance, kind == "effect")
+            out.append((rule, *row) if with_rules else row)
         return out
+
+    def _tentative(self) -> frozenset[str]:
+        """The model's effect rules induced from fewer than SETTLED_SUPPORT successes (rules not
+        induced from observations, the prior's and the world's own, carry no support or none)."""
+        if self._tentative_of[0] is not self.model:
+            ids = frozenset(r.id for rs in self.model.rulesets for r in rs.rules
+                            if r.kind == "effect" and r.provenance.support and r.provenance.support < SETTLED_SUPPORT)
+            self._tentative_of = (self.model, ids)
+        return self._tentative_of[1]
 
     def _chances(self) -> dict[str, float]:
         """Each possible-effect rule's chance, from its gloss: a loss seen once in seven successes
