@@ -202,6 +202,25 @@ def test_at_dusk_the_explorer_walks_to_where_it_can_dig_in_and_waits():
     assert explorer._survival() == ex.WAIT, "at the entrance, it waits for the dark"
 
 
+def test_before_a_tool_is_made_the_explorer_looks_for_materials_never_tried_without_it():
+    ex = importlib.import_module("walle_asp.envs.mars.explore")
+
+    explorer = _staged_explorer(ground="grass", radius=6, vitals=9)
+    assert "stone" not in explorer.scene.known
+    for material in explorer.world.collect:
+        if material != "stone":
+            explorer.outcomes[explorer._collect_action(material)] = [(frozenset(), False)]
+    seeks = [explorer._last_chance("make(wood_pickaxe)") for _ in range(ex.UNSEEN_SEEKS)]
+    assert all(isinstance(s, ex.Seek) and s.material == "stone" for s in seeks), seeks
+    assert explorer._last_chance("make(wood_pickaxe)") == "make(wood_pickaxe)", "a few walks per episode, no more"
+    explorer._begin(1)
+    stone = explorer._collect_action("stone")
+    explorer.outcomes[stone] = [(frozenset(), True)]
+    assert explorer._last_chance("make(wood_pickaxe)") == "make(wood_pickaxe)", "stone was mined holding nothing: nothing left to see"
+    explorer.outcomes[stone] = [(frozenset({"wood_pickaxe"}), True)]
+    assert explorer._last_chance("collect(tree)") == "collect(tree)", "only before a tool is made"
+
+
 def test_a_hungry_explorer_walks_toward_a_cow_too_far_to_chase(monkeypatch):
     from test_mars_support import spawn
 

@@ -118,6 +118,9 @@ EXPERIMENT_MOVES = 8
 """How far (in moves) an experiment's material may lie."""
 EXPERIMENT_FAR = 20
 """How far, when the next step makes a tool (the last chance to try without it)."""
+UNSEEN_SEEKS = 5
+"""Frontier walks per episode, before a tool is made, toward materials not yet seen whose collect
+holding the tools now held was never tried (once the tool is made, it never will be)."""
 
 
 def episode_seed(seed: int, episode: int) -> int:
@@ -188,6 +191,7 @@ class Explorer:
         self.anchor_failures: dict[str, int] = {}
         self.heading = self.rng.choice(sorted(DIRECTIONS.values()))
         self.lost_sites = 0
+        self.unseen_seeks = 0
         self._dist_key = None
 
     def _act(self) -> None:
@@ -361,10 +365,19 @@ class Explorer:
 
     def _last_chance(self, action: str | Walk | None) -> str | Walk | None:
         """Before a tool is made, the collects whose outcome without it is still open, farther
-        afield (EXPERIMENT_FAR): once made, a tool is never lost."""
+        afield (EXPERIMENT_FAR), else a few walks to find materials not yet seen (UNSEEN_SEEKS):
+        once made, a tool is never lost."""
         make = action.then if isinstance(action, Walk) else action
         if isinstance(make, str) and make.startswith("make(") and _target_of(make) in MAKEABLE and not self._have(_target_of(make)):
-            return self._experiment(EXPERIMENT_FAR) or action
+            trial = self._experiment(EXPERIMENT_FAR)
+            if trial is not None:
+                return trial
+            held = self._held()
+            if self.unseen_seeks < UNSEEN_SEEKS:
+                unseen = [m for m in sorted(self.world.collect) if m not in self.scene.known and self._open(self._collect_action(m), held)]
+                if unseen:
+                    self.unseen_seeks += 1
+                    return Seek(self.rng.choice(unseen))
         return action
 
     def _survival(self) -> str | None:
