@@ -372,8 +372,8 @@ class Explorer:
             trial = self._experiment(EXPERIMENT_FAR)
             if trial is not None:
                 return trial
-            held = self._held()
             if self.unseen_seeks < UNSEEN_SEEKS:
+                held = self._held()
                 unseen = [m for m in sorted(self.world.collect) if m not in self.scene.known and self._open(self._collect_action(m), held)]
                 if unseen:
                     self.unseen_seeks += 1

@@ -49,6 +49,7 @@ class MPC:
     _chance_of: tuple = field(default=(None, {}), init=False, repr=False)
     """(model, rule id -> chance of each possible-effect rule), read from the glosses once a model."""
     _tentative_of: tuple = field(default=(None, frozenset()), init=False, repr=False)
+    """(model, ids of its effect rules induced from fewer than SETTLED_SUPPORT successes)."""
 
     def decide(self, facts: list[str], unlocked: Iterable[str], blocked: set[str], hurt: bool = False) -> Decision:
         unlocked = set(unlocked)
@@ -84,7 +85,7 @@ class MPC:
             return None
         counts = View.of(facts).counts
         worst: dict[str, float] = {}
-        for change, item, n, chance, _certain in self._changes(facts, action):
+        for _rule, change, item, n, chance, _certain in self._changes(facts, action):
             if change == "lost" and item in VITALS and n is not None:
                 worst[item] = max(worst.get(item, 0), chance * n)
         for item, loss in sorted(worst.items()):
@@ -96,7 +97,8 @@ class MPC:
     def futile(self, facts: Iterable[str], step: Step) -> str | None:
         """When ``step`` is done for an item (``have(X,N)``) or for drink or food (``survive: X``)
         and the model predicts its action to give none of X while it predicts what else the action
-        certainly does, or to lose X: why not (drinking water where water dries the player out)."""
+        certainly does (a learnt effect only once seen SETTLED_SUPPORT times), or to lose X: why not
+        (drinking water where water dries the player out)."""
         goal = step.goal
         if goal in ("survive: drink", "survive: food"):
             item = goal[len("survive: "):]
@@ -109,7 +111,7 @@ class MPC:
         lost = gained = 0.0
         certain = False
         tentative = self._tentative()
-        for rule, change, what, n, chance, sure in self._changes(facts, step.action, with_rules=True):
+        for rule, change, what, n, chance, sure in self._changes(facts, step.action):
             certain |= sure and rule not in tentative
             if what == item and change in ("lost", "gained"):
                 amount = chance * (n if n is not None else 1)
@@ -123,18 +125,16 @@ class MPC:
             return f"{lost:g} {item} (not a gain of it)"
         return f"no gain of {item}" if certain else None
 
-    def _changes(self, facts: Iterable[str], action: str, with_rules: bool = False) -> list[tuple]:
-        """The model's predicted effects of ``action`` read once: (``lost``/``gained``/other, item,
-        amount when a number, chance (1 for a certain effect), certain), each led by its rule's id
-        when ``with_rules``."""
+    def _changes(self, facts: Iterable[str], action: str) -> list[tuple[str, str, str | None, int | None, float, bool]]:
+        """The model's predicted effects of ``action`` read once: (rule id, ``lost``/``gained``/other,
+        item, amount when a number, chance (1 for a certain effect), certain)."""
         chances = self._chances()
         out = []
         for rule, kind, term in self.model.effects(list(facts), action):
             chance = chances.get(rule, 1.0) if kind == "may" else 1.0
             change, _, inner = term.partition("(")
             item, n = inner[:-1].split(",") if change in ("lost", "gained") and inner.count(",") == 1 else (None, "")
-            row = (change, item, int(n) if n.isdigit() else None, chance, kind == "effect")
-            out.append((rule, *row) if with_rules else row)
+            out.append((rule, change, item, int(n) if n.isdigit() else None, chance, kind == "effect"))
         return out
 
     def _tentative(self) -> frozenset[str]:
