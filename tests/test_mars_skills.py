@@ -225,6 +225,33 @@ def test_shelter_digs_a_pocket_into_stone_closes_it_and_sleeps_sealed():
     assert not skills._sealed(), "in the morning the way out is open again"
 
 
+def test_sealed_in_and_starving_the_player_goes_back_to_sleep_each_time_hunger_wakes_it():
+    env, skills = _skills(ground="sand", radius=4, vitals=9)
+    for offset in ((-1, 0), (0, -1), (0, 1), (1, -1), (1, 1), (2, 0)):
+        put(env, offset, "stone")
+    give(env, energy=3, drink=0, health=9)
+    _nightfall(env)
+    skills.scene.observe(env)
+    assert skills._sealed()
+    sleeps, losses = [], []
+    primitive = skills.primitive
+
+    def watch(name):
+        health = env.player.health
+        info = primitive(name)
+        if name == "sleep":
+            sleeps.append(env.engine.step_count)
+        if env.player.health < health:
+            losses.append(env.engine.step_count)
+        return info
+
+    skills.primitive = watch
+    t = skills.run("shelter", max_steps=150).transition
+    assert len(losses) >= 2, "thirst costs health through the night"
+    assert len(sleeps) >= 2 and any(s > losses[0] for s in sleeps), "woken by a loss of health, it sleeps again"
+    assert t.success, t.feedback
+
+
 def test_sealed_means_no_open_way_out():
     env, skills = _skills(ground="sand", radius=4, vitals=9)
     for offset in ((-1, 0), (0, -1), (0, 1), (1, -1), (1, 1), (2, 0)):

@@ -299,12 +299,12 @@ class Skills:
         pocket into stone and close it behind (:meth:`_burrow`), or else walk to the known cell with
         the fewest open sides, wall up what stones and the trick of stepping out and back allow (a
         move turns the player), fight what comes through the last opening, and wall that too once
-        its attacker is dead. Sleep only when sealed in. Success: alive when the night is over."""
+        its attacker is dead. Sleep only when sealed in, and again whenever woken there (asleep, hunger
+        and thirst cost half as much health). Success: alive when the night is over."""
         before, observation = self._snapshot()
         if not self._is_night():
             return before, observation, "shelter", False, "shelter: it is not night", False
         self._take_cover()
-        slept = False
         waited = 0
         while (self._is_night() or (self._creatures_near() and waited < MORNING_WAIT)) and not self.env.done and self._left() > 0:
             waited += 0 if self._is_night() else 1
@@ -314,9 +314,8 @@ class Skills:
                 self._wall_up()
             elif not self._sealed() and self._engage_shooter():
                 self._wall_up()
-            elif self._sealed() and self.env.player.inventory["energy"] < self.env.world.items["energy"].max and not slept:
-                self.primitive("sleep")
-                slept = True
+            elif self._sealed() and self.env.player.inventory["energy"] < self.env.world.items["energy"].max:
+                self.primitive("sleep")  # again after each wake: asleep, hunger and thirst cost half
                 while self.env.player.sleeping and not self.env.done and self._left() > 0:
                     self.primitive("noop")
             else:
