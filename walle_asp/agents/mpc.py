@@ -138,8 +138,9 @@ class MPC:
         return out
 
     def _tentative(self) -> frozenset[str]:
-        """The model's effect rules induced from fewer than SETTLED_SUPPORT successes (rules not
-        induced from observations, the prior's and the world's own, carry no support or none)."""
+        """The model's effect rules induced from fewer than SETTLED_SUPPORT successes. Rules not
+        induced from observations (the prior's, the world's own) carry a support of 0 or none, and
+        are never tentative."""
         if self._tentative_of[0] is not self.model:
             ids = frozenset(r.id for rs in self.model.rulesets for r in rs.rules
                             if r.kind == "effect" and r.provenance.support and r.provenance.support < SETTLED_SUPPORT)

@@ -147,11 +147,11 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     for a resource (an item some action uses up) that this action does not use: of a pickaxe and a
     diamond that were held alike, the durable tool is the likelier requirement; plus one when it asks
     for an item not used up by this action that is no tool (a raw material, as likely to have been
-    held by chance as needed); plus three (a literal's worth) when it reads a ``weak`` fluent, two when it reads the count of
-    a drifting item (a vital's level explains failures by coincidence); plus one when it blames
-    holding at least so many of an item (too much of something is seldom why an action fails). A conjunction of
-    ``suspects`` (see :func:`_specific_where_ambiguous`) names one cause the data cannot single out
-    and weighs as one literal."""
+    held by chance as needed); plus three (a literal's worth) when it reads a ``weak`` fluent, two
+    when it reads the count of a drifting item (a vital's level explains failures by coincidence);
+    plus one when it blames holding at least so many of an item (too much of something is seldom why
+    an action fails). A conjunction of ``suspects`` (see :func:`_specific_where_ambiguous`) names one
+    cause the data cannot single out and weighs as one literal."""
     entailed = all(lit.family == "lacks" and consumed.get(lit.subject) == lit.k for lit in literals)
     unused_resource = any(lit.family == "lacks" and lit.subject in roles.spent and lit.subject not in consumed for lit in literals)
     raw = any(lit.family == "lacks" and lit.subject not in roles.tools and lit.subject not in consumed for lit in literals)
