@@ -172,6 +172,37 @@ def test_beliefs_are_the_callers():
     assert common.plan("lava") is None
 
 
+def _water_below(cautious: bool):
+    """terrain_survival_task: water can be walked into, and kills. It lies just below the player."""
+    env = fresh("terrain_survival_task")
+    stage(env, ground="grass", radius=4, vitals=9)
+    put(env, (0, 1), "water")
+    skills = Skills(env, Scene(env.engine.area, beliefs=Beliefs(cautious=cautious), learn_materials=True), run_seed=5)
+    skills.scene.observe(env)
+    return env, skills
+
+
+def test_a_cautious_go_to_faces_ground_never_seen_to_refuse_a_move_by_walking_up_to_it_not_into_it():
+    env, skills = _water_below(cautious=False)
+    assert skills.scene.plan("water").moves == ("down",), "common sense: water refuses the move, which turns the player"
+    t = skills.run("go_to(water)").transition
+    assert env.engine.world[tuple(int(v) for v in env.player.pos)][0] == "water" and not any(f.startswith("has(health") for f in t.after)
+
+    env, skills = _water_below(cautious=True)
+    plan = skills.scene.plan("water")
+    assert len(plan.moves) == 2 and plan.moves[-1] == "down", "a step away and back, arriving facing the water"
+    t = skills.run("go_to(water)").transition
+    assert t.success and "facing(water)" in t.after and "has(health,9)" in t.after
+
+    put(env, (1, 0), "tree")
+    skills.primitive("move_right")  # refused by the tree: trees are now known to refuse moves
+    assert "tree" in skills.scene.beliefs.solid
+    put(env, (1, 0), "grass")
+    put(env, (0, -1), "tree")
+    skills.scene.observe(env)
+    assert skills.scene.plan("tree").moves == ("up",), "ground known to refuse a move is faced by bumping into it"
+
+
 def test_go_to_fights_aside_a_creature_that_alone_blocks_the_way():
     env, skills = _skills(ground="sand", radius=5, vitals=9)
     for offset in ((-1, 0), (0, -1), (0, 1), (1, -1), (1, 1), (2, -1), (2, 1)):

@@ -146,6 +146,18 @@ may(r_water_dries,T,lost(drink,1)) :- occurs(T,drink(water)), not failed(T).
     assert decision.feedback == ["drink(water) is predicted to cost 1 drink (not a gain of it)"]
 
 
+def test_an_action_that_would_lose_the_goal_item_is_turned_down_even_when_none_is_held():
+    rules = """\
+% r_water_dries: drinking water costs 1 drink (observed after 100% of successes)
+may(r_water_dries,T,lost(drink,1)) :- occurs(T,drink(water)), not failed(T), count(T,drink,N), N >= 1.
+"""
+    mpc = MPC(Scripted([]), WorldModel([gate_text(rules, "r.lp")]), rounds=3, lookahead=1)
+    parched = ["has(health,9)", "facing(water)"]
+    assert mpc.futile(parched, Step("drink(water)", 1, "survive: drink")) == "1 drink (not a gain of it)"
+    assert mpc.futile(parched, Step("drink(water)", 1, "survive: food")) is None
+    assert mpc.futile(parched, Step("drink(lava)", 1, "survive: drink")) is None
+
+
 def test_an_action_whose_known_effects_give_none_of_the_goal_item_is_turned_down():
     rules = """\
 % r_water_hurts: drinking water costs 1 health

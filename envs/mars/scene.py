@@ -28,19 +28,30 @@ VIEW_HALF = (4, 3)
 """The local view is 9 cells wide and 7 tall (crafter's 9x9 minus two inventory rows)."""
 
 MOVE_ORDER = ("left", "right", "up", "down")
+UNTESTED_BUMP = 1000
+"""The cost, in moves, a cautious plan adds to facing a cell by a bump its material was never
+seen to refuse: more than any walk on the map, so such a bump is the last resort."""
 CREATURE_KINDS = ("cow", "zombie", "skeleton", "arrow", "plant", "ripe_plant")
 _MAT_INDEX = {m: i + 1 for i, m in enumerate(MATERIALS)}
 
 
 @dataclass
 class Beliefs:
-    """What the planner believes about materials: which can be walked on, which must be avoided."""
+    """What the planner believes about materials: which can be walked on, which must be avoided.
+
+    ``solid``: materials a move was seen to be refused by. With ``cautious``, the planner faces
+    a cell by bumping into it only when its material (or the cell itself) is known to refuse
+    moves, or when no walk ends facing it: a bump into ground believed solid that is not enters
+    it, and Mars can make such ground deadly.
+    """
 
     walkable: set[str] = field(default_factory=lambda: {"grass", "sand", "path"})
     avoid: set[str] = field(default_factory=lambda: {"lava"})
+    solid: set[str] = field(default_factory=set)
+    cautious: bool = False
 
     def copy(self) -> "Beliefs":
-        return Beliefs(set(self.walkable), set(self.avoid))
+        return Beliefs(set(self.walkable), set(self.avoid), set(self.solid), self.cautious)
 
 
 @dataclass(frozen=True)
@@ -131,6 +142,7 @@ class Scene:
             self.walked[cell] = False
             if self.learn_materials and material is not None:
                 self.beliefs.walkable.discard(material)
+                self.beliefs.solid.add(material)
 
     # ------------------------------------------------------------------ what a cell holds
 
@@ -193,24 +205,37 @@ class Scene:
 
     def _faced_costs(self, dist: np.ndarray) -> dict[str, np.ndarray]:
         """For each direction d: the cost of standing on each cell facing d (-1: impossible)."""
+        return {name: cost for name, (cost, _) in self._facings(dist).items()}
+
+    def _facings(self, dist: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """For each direction d: per cell, the cost of standing there facing d (-1: impossible)
+        and whether the cheapest way ends with a bump (a move refused by the cell ahead)."""
         enter = self.enterable()
         turn = self.turnable()
-        costs = {}
+        untested = np.zeros(self.area, bool)
+        if self.beliefs.cautious:
+            refuses = self.blocked | np.isin(self.material, self._ids(self.beliefs.solid))
+            for (x, y) in self.visible:
+                refuses[x, y] = True
+            untested = turn & ~refuses
+        out = {}
         for name in MOVE_ORDER:
             dx, dy = DIRECTIONS[name]
             cost = np.full(self.area, -1, np.int32)
             ahead = _shift(turn, -dx, -dy)  # the cell c + d refuses the move
             by_turn = (dist >= 0) & ahead
-            cost[by_turn] = dist[by_turn] + 1
+            cost[by_turn] = dist[by_turn] + 1 + UNTESTED_BUMP * _shift(untested, -dx, -dy)[by_turn]
             behind = _shift(dist, dx, dy, fill=-1)  # distance of c - d
             by_walk = (behind >= 0) & enter
             walk_cost = behind + 1
             better = by_walk & ((cost < 0) | (walk_cost < cost))
             cost[better] = walk_cost[better]
+            bump = by_turn & ~better
             if (dx, dy) == self.facing:
                 cost[self.pos] = 0
-            costs[name] = cost
-        return costs
+                bump[self.pos] = False
+            out[name] = (cost, bump)
+        return out
 
     def reachable(self) -> set[str]:
         """Every X that some believed sequence of moves ends facing."""
@@ -240,12 +265,12 @@ class Scene:
             return None
         content = self.content()
         dist = self.distances()
-        costs = self._faced_costs(dist)
+        facings = self._facings(dist)
         best = None
         for name in MOVE_ORDER:
             dx, dy = DIRECTIONS[name]
             faced = _shift(content, -dx, -dy, fill=-1) == code
-            cost = costs[name]
+            cost = facings[name][0]
             options = faced & (cost >= 0)
             if not options.any():
                 continue
@@ -263,7 +288,7 @@ class Scene:
         goal = (x + dx, y + dy)
         if total == 0:
             return Plan(target, (), goal)
-        via_turn = dist[x, y] >= 0 and dist[x, y] + 1 == total and self.inside(goal) and self.turnable()[goal]
+        via_turn = bool(facings[name][1][x, y])
         stand = (x, y) if via_turn else (x - dx, y - dy)
         moves = self._path_to(dist, stand) + (name,)
         positions = []

@@ -121,9 +121,22 @@ class MPC:
                     gained = max(gained, amount)
         if gained > 0:
             return None
+        if lost < 0.5 and View.of(facts).count(item) == 0:
+            lost = self._loss_if_held(facts, step.action, item)
         if lost >= 0.5:
             return f"{lost:g} {item} (not a gain of it)"
         return f"no gain of {item}" if certain else None
+
+    def _loss_if_held(self, facts: Iterable[str], action: str, item: str) -> float:
+        """The loss of ``item`` the model predicts for ``action`` had one been held: a rule that
+        takes it away cannot fire while none is held, and still says the action gives none."""
+        prefix = f"has({item},"
+        held = [f for f in facts if not f.startswith(prefix)] + [f"has({item},1)"]
+        lost = 0.0
+        for _rule, change, what, n, chance, _sure in self._changes(sorted(held), action):
+            if what == item and change == "lost":
+                lost = max(lost, chance * (n if n is not None else 1))
+        return lost
 
     def _changes(self, facts: Iterable[str], action: str) -> list[tuple[str, str, str | None, int | None, float, bool]]:
         """The model's predicted effects of ``action`` read once: (rule id, ``lost``/``gained``/other,

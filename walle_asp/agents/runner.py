@@ -157,7 +157,7 @@ class AgentRun:
         self.steps = steps
         self.seed = seed
         self.env = MarsEnv(self.world)
-        self.scene = Scene(self.env.engine.area, beliefs=Beliefs(), learn_materials=True)
+        self.scene = Scene(self.env.engine.area, beliefs=Beliefs(cautious=True), learn_materials=True)
         self.skills = Skills(self.env, self.scene, run_seed=seed, stop_when_hurt=True)
         self.safe_ground: set[str] = set()
         self.entries: dict[str, list[int]] = {}
