@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from test_mars_support import fresh, give, put, spawn, stage
+from test_mars_support import fresh, front, give, put, spawn, stage
 
 from walle_asp.envs.mars.scene import Beliefs, Scene
 from walle_asp.envs.mars.skills import Skills
@@ -217,6 +217,18 @@ def test_go_to_fights_aside_a_creature_that_alone_blocks_the_way():
     assert "facing(table)" in t.after
 
 
+def test_shelter_and_navigation_leave_be_a_creature_whose_killing_hurts_and_that_does_not():
+    env, skills = _skills("survival", vitals=9)  # skeletons there neither shoot nor bite; eating one costs health
+    spawn(env, "skeleton", (1, 0))
+    assert skills._adjacent_creature() is None
+    zombie = spawn(env, "zombie", (0, 1))
+    assert skills._adjacent_creature() == "down"
+    env.engine.world.remove(zombie)
+    env, skills = _skills("default", vitals=9)
+    spawn(env, "cow", (-1, 0))
+    assert skills._adjacent_creature() == "left", "a cow that feeds is fought aside"
+
+
 def _stone_block(env) -> None:
     """Four columns of stone, five high, from two cells right of the player."""
     for x in range(2, 6):
@@ -254,6 +266,21 @@ def test_shelter_digs_a_pocket_into_stone_closes_it_and_sleeps_sealed():
     dug = [(start[0] + dx, start[1]) for dx in (2, 3)]
     assert [world[c][0] for c in dug] == ["path", "path"], "two stones mined into the block"
     assert not skills._sealed(), "in the morning the way out is open again"
+
+
+def test_with_no_stone_to_place_a_pocket_is_shut_with_a_table_only_when_the_player_can_mine_its_way_out():
+    env, skills = _skills(ground="path", radius=4, vitals=9, facing=(1, 0))
+    for offset in ((-1, 0), (0, -1), (0, 1)):
+        put(env, offset, "stone")  # a dead end, open to the right only
+    give(env, wood=5)
+    skills.scene.observe(env)
+    assert skills._door("right") is None, "no pickaxe: a table would shut the player in for good"
+    give(env, wood=5, wood_pickaxe=1)
+    assert skills._door("right") == "place_table"
+    assert skills._door("up") is None, "stone is not placed on stone"
+    skills._wall_up()
+    assert env.engine.world[front(env)][0] == "table"
+    assert skills._sealed()
 
 
 def test_sealed_in_and_starving_the_player_goes_back_to_sleep_each_time_hunger_wakes_it():

@@ -535,19 +535,17 @@ class Skills:
         return next(d for d, v in DIRECTIONS.items() if v == (fx, fy))
 
     def _wall_up(self) -> None:
-        """Place stones on open sides: the one faced, and any whose opposite side lets the player
-        step out and back to face it."""
-        if "stone" in self.env.world.walkable:
-            return  # creatures walk over stone here: a wall of it keeps nothing out
+        """Wall up open sides (see :meth:`_door`): the one faced, and any whose opposite side lets
+        the player step out and back to face it."""
         for _ in range(4):
-            if self.env.done or self._left() <= 0 or self.env.player.inventory["stone"] <= 0:
+            if self.env.done or self._left() <= 0:
                 return
-            sides = [d for d in self._open_sides() if self.env.engine.world[self._cell(d)][1] is None]
+            sides = [d for d in self._open_sides() if self.env.engine.world[self._cell(d)][1] is None and self._door(d)]
             if not sides:
                 return
             home = self.scene.pos
             if self._facing() in sides:
-                self.primitive("place_stone")
+                self.primitive(self._door(self._facing()))
                 continue
             for d in sides:
                 back = OPPOSITE[d]
@@ -555,22 +553,50 @@ class Skills:
                     self.primitive(f"move_{back}")
                     if self.scene.pos != home and not self.env.done:
                         self.primitive(f"move_{d}")
-                    if self.scene.pos == home and self._facing() == d:
-                        self.primitive("place_stone")
+                    if self.scene.pos == home and self._facing() == d and self._door(d):
+                        self.primitive(self._door(d))
                     break
             else:
                 return
+
+    def _door(self, direction: str) -> str | None:
+        """The place action that shuts the side ``direction`` now: a stone, or else a table when
+        the player can mine its way out through a stone beside it in the morning (no table is
+        mined); None when neither can be placed there, or creatures walk over it."""
+        world = self.env.world
+        material = self.env.engine.world[self._cell(direction)][0]
+        inv = self.env.player.inventory
+        for name in ("stone", "table"):
+            rule = world.place.get(name)
+            if rule is None or rule.type != "material" or name in world.walkable or material not in rule.where:
+                continue
+            if name == "table" and not (self._can_dig_out() and any(self.env.engine.world[self._cell(d)][0] == "stone" for d in DIRECTIONS)):
+                continue
+            if all(inv.get(i, 0) >= n for i, n in rule.uses.items()):
+                return f"place_{name}"
+        return None
 
     def _cell(self, direction: str) -> tuple[int, int]:
         dx, dy = DIRECTIONS[direction]
         return (self.scene.pos[0] + dx, self.scene.pos[1] + dy)
 
     def _adjacent_creature(self) -> str | None:
+        """The direction of a creature next to the player worth fighting: one that hurts (up close
+        or with arrows), or one whose killing costs no health (a cow that poisons whoever eats it
+        is left be)."""
         for d in DIRECTIONS:
             obj = self.env.engine.world[self._cell(d)][1]
-            if obj is not None and getattr(obj, "semantic_kind", None) in CREATURES:
+            kind = getattr(obj, "semantic_kind", None)
+            if obj is not None and kind in CREATURES and self._worth_fighting(kind):
                 return d
         return None
+
+    def _worth_fighting(self, kind: str) -> bool:
+        spec = self.env.world.npc_objects.get(kind)
+        if spec is None:
+            return True
+        attacks = (spec.closable and spec.closable_health_damage_func < 0) or (spec.arrowable and spec.arrow_damage_func < 0)
+        return attacks or not (spec.eatable and spec.eat_health_damage_func < 0)
 
     def _fight(self, direction: str) -> None:
         self.primitive(f"move_{direction}")
