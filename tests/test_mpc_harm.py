@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from walle_asp.agents.mpc import MPC, SETTLED_SUPPORT
-from walle_asp.agents.planner import EXPLORE, Step
+from walle_asp.agents.planner import EXPLORE, Step, View
 from walle_asp.agents.runner import STOCK_ROUNDS, SUDDEN_LOSS, AgentRun, AgentSpec
 from walle_asp.rulefile import gate_text
 from walle_asp.worldmodel import WorldModel
@@ -248,3 +248,18 @@ def test_an_episode_goes_on_when_every_chosen_skill_takes_no_step(monkeypatch):
     monkeypatch.setattr(MPC, "decide", decide)
     result = run.episode(0)
     assert result.steps == 40 or result.died
+
+
+def test_a_material_learnt_to_be_needed_nearby_is_sought_never_placed():
+    from walle_asp.agents.planner import Planner
+
+    run = AgentRun(AgentSpec(kind="prior"), "default", steps=50, seed=0)
+    planner = run._proposer()
+    assert isinstance(planner, Planner)
+    planner.book.nearby["make(wood_pickaxe)"].add("coal")
+    state = ["has(wood,3)", "has(health,9)", "near(table)", "near(grass)"]
+    planner._blocked, planner._facts, planner._judged = set(), frozenset(state), {}
+    step = planner._solve(View.of(state), "do(make(wood_pickaxe))", frozenset(), 0)
+    assert (step.action, step.seek) == (EXPLORE, "coal")
+    step = planner._solve(View.of(state + ["reachable(coal)"]), "do(make(wood_pickaxe))", frozenset(), 0)
+    assert step.action == "go_to(coal)"

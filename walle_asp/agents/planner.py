@@ -16,6 +16,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
+from ..envs.mars.world import PLACEABLE
 from .beliefs import RecipeBook
 
 CREATURES = ("cow", "zombie", "skeleton")
@@ -206,6 +207,8 @@ class Planner:
             return Step("", 0, "")
         if view.has(f"reachable({station})") and f"go_to({station})" not in self._blocked:
             return Step(f"go_to({station})", 3, "")
+        if station not in PLACEABLE:  # a material learnt to be needed nearby: found, not placed
+            return Step(EXPLORE, 25, "", station)
         return self._solve(view, f"do(place({station}))", chain, depth + 1)
 
     def _drop_false_beliefs(self, view: View, action: str) -> None:
