@@ -297,10 +297,11 @@ class Skills:
     def _do_shelter(self, _):
         """Wait out the night in a nook (or where the player stands when none can be reached): dig a
         pocket into stone and close it behind (:meth:`_burrow`), or else walk to the known cell with
-        the fewest open sides, wall up what stones and the trick of stepping out and back allow (a
-        move turns the player), fight what comes through the last opening, and wall that too once
-        its attacker is dead. Sleep only when sealed in, and again whenever woken there (asleep, hunger
-        and thirst cost half as much health). Success: alive when the night is over."""
+        the fewest open sides, wall up what stones (or a table, see :meth:`_door`) and the trick of
+        stepping out and back allow (a move turns the player), fight what comes through the last
+        opening, and wall that too once its attacker is dead. Sleep only when sealed in, and again
+        whenever woken there (asleep, hunger and thirst cost half as much health). Success: alive
+        when the night is over."""
         before, observation = self._snapshot()
         if not self._is_night():
             return before, observation, "shelter", False, "shelter: it is not night", False

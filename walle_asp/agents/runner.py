@@ -49,7 +49,6 @@ MAX_IDLE = 8
 """Skills in a row that took no step (a go_to already facing its target) before a noop lets time pass."""
 SUDDEN_LOSS = 3
 """A loss of at least this much health in the step that enters new ground is blamed on it."""
-CREATURE_TARGETS = ("cow", "zombie", "skeleton", "arrow", "plant", "ripe_plant")
 CHRONIC_ENTRIES = 4
 CHRONIC_SHARE = 0.6
 """Ground is kept off once at least CHRONIC_ENTRIES steps onto it, and that share of all, cost health."""
@@ -528,7 +527,7 @@ class AgentRun:
             if f.startswith("reachable(") and f.endswith(")"):
                 thing = f[10:-1]
                 for action in (f"collect({thing})",):
-                    if action not in self.tried and action not in blocked and thing not in CREATURE_TARGETS:
+                    if action not in self.tried and action not in blocked and thing not in ("cow", "zombie", "skeleton", "arrow", "plant", "ripe_plant"):
                         options.append(action)
         return rng.choice(sorted(options)) if options else None
 
