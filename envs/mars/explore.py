@@ -155,7 +155,7 @@ class Explorer:
         zombie = world.npc_objects.get("zombie")
         self.night_danger = zombie is not None and (
             (zombie.attackable and zombie.closable_health_damage_func < 0 and (zombie.closable or zombie.can_walk))
-            or (zombie.arrowable and zombie.arrow_damage_func < 0))
+            or zombie.shoots)
 
     def run(self, episodes: int) -> list[Transition]:
         for episode in range(episodes):
@@ -391,7 +391,7 @@ class Explorer:
             return EVADE
         for kind in threats:
             spec = self.world.npc_objects[kind]
-            hurts = spec.eatable and spec.eat_health_damage_func < 0
+            hurts = spec.killing_hurts
             chases = spec.closable and spec.can_walk
             if hurts and not chases and self._evade_direction():
                 return EVADE  # killing it would hurt too, and it can be left behind
@@ -508,7 +508,7 @@ class Explorer:
                 continue
             distance = abs(x - px) + abs(y - py)
             melee = spec.attackable and spec.closable_health_damage_func < 0 and not spec.arrowable and distance <= 3
-            shooter = spec.arrowable and spec.arrow_damage_func < 0 and distance <= 5
+            shooter = spec.shoots and distance <= 5
             if melee or shooter:
                 out.add((distance, kind))
         return [kind for _, kind in sorted(out)]

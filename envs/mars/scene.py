@@ -203,10 +203,6 @@ class Scene:
             dist[frontier] = step
         return dist
 
-    def _faced_costs(self, dist: np.ndarray) -> dict[str, np.ndarray]:
-        """For each direction d: the cost of standing on each cell facing d (-1: impossible)."""
-        return {name: cost for name, (cost, _) in self._facings(dist).items()}
-
     def _facings(self, dist: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """For each direction d: per cell, the cost of standing there facing d (-1: impossible)
         and whether the cheapest way ends with a bump (a move refused by the cell ahead)."""
@@ -240,9 +236,8 @@ class Scene:
     def reachable(self) -> set[str]:
         """Every X that some believed sequence of moves ends facing."""
         content = self.content()
-        costs = self._faced_costs(self.distances())
         found: set[str] = set()
-        for name, cost in costs.items():
+        for name, (cost, _) in self._facings(self.distances()).items():
             dx, dy = DIRECTIONS[name]
             faced = _shift(content, -dx, -dy, fill=-1)
             for code in np.unique(faced[cost >= 0]):

@@ -372,7 +372,7 @@ class Skills:
         """Go for a creature whose arrows hurt that stands in line with the player within
         SHOOTER_RANGE: waiting in an open nook is being shot. True when it was fought."""
         px, py = self.scene.pos
-        shooters = {k for k, spec in self.env.world.npc_objects.items() if spec.arrowable and spec.arrow_damage_func < 0}
+        shooters = {k for k, spec in self.env.world.npc_objects.items() if spec.shoots}
         in_line = [
             obj for obj in self.env.engine.world.objects
             if getattr(obj, "semantic_kind", None) in shooters
@@ -596,8 +596,8 @@ class Skills:
         spec = self.env.world.npc_objects.get(kind)
         if spec is None:
             return True
-        attacks = (spec.closable and spec.closable_health_damage_func < 0) or (spec.arrowable and spec.arrow_damage_func < 0)
-        return attacks or not (spec.eatable and spec.eat_health_damage_func < 0)
+        bites = spec.closable and spec.closable_health_damage_func < 0
+        return bites or spec.shoots or not spec.killing_hurts
 
     def _fight(self, direction: str) -> None:
         self.primitive(f"move_{direction}")
@@ -784,7 +784,7 @@ class Skills:
         obj = self.env.engine.world[self._cell(plan.moves[0])][1]
         kind = getattr(obj, "semantic_kind", None)
         spec = self.env.world.npc_objects.get(kind)
-        if kind not in CREATURES or spec is None or (spec.eatable and spec.eat_health_damage_func < 0):
+        if kind not in CREATURES or spec is None or spec.killing_hurts:
             return None
         return plan.moves[0]
 

@@ -101,6 +101,16 @@ class NpcSpec(Model):
     inc_food_func: int
     inc_thirst_func: int
 
+    @property
+    def shoots(self) -> bool:
+        """Its arrows cost health."""
+        return self.arrowable and self.arrow_damage_func < 0
+
+    @property
+    def killing_hurts(self) -> bool:
+        """Killing it (which eats it, when eatable) costs health."""
+        return self.eatable and self.eat_health_damage_func < 0
+
 
 class DrinkEffect(Model):
     inc_drink_func: int

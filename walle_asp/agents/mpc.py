@@ -108,19 +108,12 @@ class MPC:
             return None
         if self.model is None or step.action.split("(")[0] not in ("collect", "drink", "eat", "attack"):
             return None
-        lost = gained = 0.0
-        certain = False
+        changes = self._changes(facts, step.action)
         tentative = self._tentative()
-        for rule, change, what, n, chance, sure in self._changes(facts, step.action):
-            certain |= sure and rule not in tentative
-            if what == item and change in ("lost", "gained"):
-                amount = chance * (n if n is not None else 1)
-                if change == "lost":
-                    lost = max(lost, amount)
-                else:
-                    gained = max(gained, amount)
-        if gained > 0:
+        certain = any(sure and rule not in tentative for rule, *_, sure in changes)
+        if _most(changes, "gained", item) > 0:
             return None
+        lost = _most(changes, "lost", item)
         if lost < 0.5 and View.of(facts).count(item) == 0:
             lost = self._loss_if_held(facts, step.action, item)
         if lost >= 0.5:
@@ -132,11 +125,7 @@ class MPC:
         takes it away cannot fire while none is held, and still says the action gives none."""
         prefix = f"has({item},"
         held = [f for f in facts if not f.startswith(prefix)] + [f"has({item},1)"]
-        lost = 0.0
-        for _rule, change, what, n, chance, _sure in self._changes(sorted(held), action):
-            if what == item and change == "lost":
-                lost = max(lost, chance * (n if n is not None else 1))
-        return lost
+        return _most(self._changes(sorted(held), action), "lost", item)
 
     def _changes(self, facts: Iterable[str], action: str) -> list[tuple[str, str, str | None, int | None, float, bool]]:
         """The model's predicted effects of ``action`` read once: (rule id, ``lost``/``gained``/other,
@@ -184,3 +173,9 @@ class MPC:
                 break
             action = nxt.action
         return None
+
+
+def _most(changes, change: str, item: str) -> float:
+    """The largest expected amount of ``item`` that ``changes`` (from :meth:`MPC._changes`) say is
+    ``lost`` or ``gained`` (an amount that is not a number counts as one)."""
+    return max((chance * (n if n is not None else 1) for _rule, c, what, n, chance, _sure in changes if c == change and what == item), default=0.0)
