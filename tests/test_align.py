@@ -143,6 +143,34 @@ fails(r_cs_plant_where,T) :- occurs(T,place(plant)), holds(T,facing(M)), not cs_
     assert not report.mispredicted
 
 
+def test_a_revision_whose_every_failure_another_rule_explains_is_not_kept():
+    prior = gate_text("""
+% cs_on/2: where a plant grows, by common sense
+cs_on(plant,grass).
+% r_cs_plant_sapling: a plant needs a sapling
+fails(r_cs_plant_sapling,T) :- occurs(T,place(plant)), count(T,sapling,N), N < 1.
+% r_cs_plant_where: a plant can only be placed on grass
+fails(r_cs_plant_where,T) :- occurs(T,place(plant)), holds(T,facing(M)), not cs_on(plant,M).
+""", "prior.lp")
+    seen = [
+        Transition(id="t1", before=["facing(sand)", "has(sapling,1)"], action="place(plant)", success=True, after=["facing(plant)"]),
+        # the only failure off grass held no sapling: the sapling rule explains it
+        Transition(id="t2", before=["facing(stone)"], action="place(plant)", success=False, after=["facing(stone)"]),
+    ]
+    aligner = Aligner(prior, AlignConfig(learn_effects=False))
+    aligner.step(seen)
+    ids = {r.id for r in aligner.model.rules}
+    assert "r_cs_plant_sapling" in ids
+    assert "r_cs_plant_where" not in ids and "r_cs_plant_where_revised" not in ids
+    stone = Transition(id="t3", before=["facing(stone)", "has(sapling,1)"], action="place(plant)", success=True, after=["facing(plant)"])
+    assert check([aligner.model], [stone], explain=False).ok
+    # a failure of its own (a sapling held, facing a tree) and the revision is kept
+    tree = Transition(id="t4", before=["facing(tree)", "has(sapling,1)"], action="place(plant)", success=False, after=["facing(tree)", "has(sapling,1)"])
+    aligner = Aligner(prior, AlignConfig(learn_effects=False))
+    aligner.step(seen + [tree])
+    assert "r_cs_plant_where_revised" in {r.id for r in aligner.model.rules}
+
+
 def test_a_certain_cost_entails_the_requirement_no_failure_showed():
     def furnace(i, iron, ok):
         after = [f"has(iron,{iron - 4})", "near(furnace)"] if ok and iron > 4 else (["near(furnace)"] if ok else [f"has(iron,{iron})"])

@@ -160,6 +160,20 @@ def _revisions(prior: RuleSet, survivors: Sequence[Rule], buffer: Sequence[Trans
     return kept
 
 
+def _earning(revisions: Sequence[Rule], survivors: Sequence[Rule], buffer: Sequence[Transition]) -> list[Rule]:
+    """The revisions that explain a failure no surviving rule explains. A revision is kept without
+    selection, so it must earn its place: one that fires only where another rule already says the
+    action fails (a plant not placed with no sapling) has no evidence of its own, and would claim
+    failure on every value it never saw succeed (in ``survival_task`` a plant takes root on stone)."""
+    if not revisions:
+        return []
+    table = fire_table(RuleSet(rules=tuple(survivors) + tuple(revisions)), buffer)
+    ids = {r.id for r in revisions}
+    explained = frozenset(t for rid, fired in table.fires.items() if rid not in ids for t in fired)
+    failed = {t.id for t in buffer if not t.success and not t.stochastic}
+    return [r for r in revisions if (table.fires.get(r.id, frozenset()) & failed) - explained]
+
+
 _OPEN_CONTEXT = re.compile(r"holds\(T,(?P<kind>facing|on)\([A-Z][A-Za-z0-9_]*\)\)")
 _USES = re.compile(r"^effect\(r_[a-z0-9_]+,T,lost\((?P<item>[a-z0-9_]+),(?P<k>[0-9]+)\)\) :- occurs\(T,(?P<action>[a-z_]+\([a-z0-9_]+\))\), not failed\(T\)\.$")
 _NEEDS = re.compile(r"^fails\(r_[a-z0-9_]+,T\) :- occurs\(T,(?P<action>[a-z_]+\([a-z0-9_]+\))\), count\(T,(?P<item>[a-z0-9_]+),N\), N < (?P<k>[0-9]+)\.$")
@@ -251,7 +265,7 @@ class Aligner:
         # 3. prior rules no transition contradicts
         prior_report = check([self.prior], buffer, explain=False)
         survivors = _surviving(self.prior, prior_report)
-        survivors += _revisions(self.prior, survivors, buffer)
+        survivors += _earning(_revisions(self.prior, survivors, buffer), survivors, buffer)
         survivor_set = RuleSet(header=self.header, rules=tuple(survivors))
         base = fire_table(survivor_set, buffer)
 
