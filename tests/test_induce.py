@@ -193,6 +193,13 @@ def test_what_a_night_in_shelter_changes_gets_chance_rules_only():
     assert any(c.rule.kind == "effect" for c in effect_candidates(nights, ModeBias(chance_actions=())))
 
 
+def test_what_changes_while_asleep_gets_chance_rules_only():
+    sleeps = [T(i, ["has(food,6)", "has(energy,2)"], "sleep", True, ["has(food,5)", "has(energy,9)"]) for i in range(1, 5)]
+    rules = {c.rule.id: c for c in effect_candidates(sleeps)}
+    assert "r_sleep_may_loses_food_1" in rules, sorted(rules)
+    assert all(c.rule.kind == "may" for c in rules.values()), sorted((c.rule.id, c.rule.kind) for c in rules.values())
+
+
 def test_a_missing_tool_weighs_less_than_holding_too_much():
     diamonds = [
         T(1, ["has(coal,4)", "has(wood,5)"], "collect(diamond)", False),
@@ -221,3 +228,18 @@ def test_a_missing_resource_weighs_less_than_the_ground_underfoot():
     need, ground = cands["r_drink_water_lacks_sapling_1"], cands["r_drink_water_no_on_path"]
     assert need.support == ground.support == 3
     assert need.size < ground.size
+
+
+def test_a_station_missing_nearby_weighs_less_than_a_thing_not_faced():
+    sword = "make(wood_sword)"
+    seen = [
+        T(1, ["has(wood,1)", "near(table)", "facing(table)"], sword, False),
+        T(2, ["has(wood,1)", "near(table)", "facing(grass)"], sword, False),
+        T(5, ["has(wood,1)", "near(table)", "facing(sand)"], sword, False),
+        T(3, ["has(wood,1)", "near(table)", "near(furnace)", "facing(furnace)"], sword, True, ["near(table)", "near(furnace)", "facing(furnace)", "has(wood_sword,1)"]),
+        T(4, ["has(wood,2)", "near(table)", "near(furnace)", "facing(furnace)"], sword, True, ["has(wood,1)", "near(table)", "near(furnace)", "facing(furnace)", "has(wood_sword,1)"]),
+    ]
+    sizes = {c.rule.id: c.size for c in failure_candidates(seen, actions=[sword])}
+    near, faced = "r_make_wood_sword_no_near_furnace", "r_make_wood_sword_no_facing_furnace"
+    assert near in sizes and faced in sizes, sorted(sizes)
+    assert sizes[near] < sizes[faced]

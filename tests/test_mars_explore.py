@@ -235,3 +235,25 @@ def test_a_hungry_explorer_walks_toward_a_cow_too_far_to_chase(monkeypatch):
     assert isinstance(step, ex.Walk) and step.then == "eat(cow)" and step.moves
     monkeypatch.setattr(ex, "CHASE", 12)
     assert explorer._survival() == "eat(cow)"
+
+
+def test_an_explorer_only_remembering_a_creature_walks_to_look_and_records_no_chase_that_finds_nothing():
+    from test_mars_support import spawn
+
+    explorer = _staged_explorer(ground="grass", radius=6, vitals=9)
+    explorer.env.player.inventory["food"] = 2
+    cow = spawn(explorer.env, "cow", (0, 3))
+    explorer.scene.observe(explorer.env)
+    explorer.env.engine.world.remove(cow)  # it wandered off: only the memory of it is left
+    explorer.scene.visible = {}
+    assert explorer._survival() == "eat(cow)"
+    explorer._act()
+    assert explorer.used > 0, "it walked toward where the cow was"
+    assert explorer.transitions == [], "the cow is not where it was: no go_to(cow) failure is recorded"
+    assert "cow" not in explorer._reachable()
+    # a cow in view is chased and recorded; one never seen fails for certain, and is recorded too
+    spawn(explorer.env, "cow", (0, 2))
+    explorer.scene.observe(explorer.env)
+    explorer._act()
+    assert [t.action for t in explorer.transitions] == ["eat(cow)"]
+    assert explorer._approach("go_to(zombie)") is True

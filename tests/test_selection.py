@@ -155,6 +155,21 @@ def test_a_dominated_rule_names_the_kept_rule_that_stands_for_it():
     assert {(r.id, r.reason, r.by) for r in reduced.removed} == {("r_part", "dominated", "r_whole"), ("r_useless", "useless", None)}
 
 
+def test_of_two_rules_alike_on_the_mispredicted_the_one_firing_on_more_failures_is_kept():
+    # both explain t3 alone and are as small; r_facing_table also fires on t1 (explained already),
+    # r_not_near_furnace on t1 and t2: it is the better told cause, though its id sorts later
+    p = problem(
+        {"r_facing_table": ({"t1", "t3"}, 1), "r_not_near_furnace": ({"t1", "t2", "t3"}, 1)},
+        failed={"t1", "t2", "t3"},
+        succeeded=set(),
+        mispredicted={"t3"},
+    )
+    reduced = reduce_problem(p, precision_threshold(1.0))
+    assert [c.id for c in reduced.kept] == ["r_not_near_furnace"]
+    assert {(r.id, r.reason, r.by) for r in reduced.removed} == {("r_facing_table", "dominated", "r_not_near_furnace")}
+    assert select(p, budget=1).selected == ("r_not_near_furnace",)
+
+
 def test_a_smaller_rule_inside_a_wider_one_is_kept_when_it_can_be_cheaper():
     # {r_small, r_other} covers all three with 2 literals; {r_wide, r_other} needs 4.
     p = problem(

@@ -12,7 +12,9 @@ Before solving, candidates that cannot change the optimum are removed, each with
 - ``duplicate``: the same fire set as a kept rule with fewer body literals (ties: smaller id);
 - ``dominated``: rule B *dominates* A when B covers every mispredicted transition A covers and
   has no more body literals; among rules covering the same transitions with the same size,
-  the most precise, then the smallest id, is kept. Swapping A for B in any answer keeps it
+  the most precise, then the one firing on the most failures (explained or not: a make that
+  failed without a furnace each time is better told by "no furnace near" than by the table it
+  happened to face at one of those failures), then the smallest id, is kept. Swapping A for B in any answer keeps it
   feasible (precision was filtered first, so B meets it) and never worsens a priority, so an
   optimum survives. Precision is not a criterion of the objective, so it only breaks ties here;
   requiring it would keep more candidates without changing the optimum.
@@ -249,7 +251,7 @@ def reduce_problem(problem: SelectionProblem, threshold: Fraction) -> Reduced:
 
     signatures, fine_weights, fine_of = _group(distinct, problem.mispredicted)
     masks = {c.id: _mask(fine_of[c.id]) for c in distinct}
-    order = sorted(distinct, key=lambda c: (-len(fine_of[c.id]), c.size, -precision[c.id], c.id))
+    order = sorted(distinct, key=lambda c: (-len(fine_of[c.id]), c.size, -precision[c.id], -failed_hits[c.id], c.id))
     kept: list[Candidate] = []
     kept_with_group: dict[int, list[Candidate]] = defaultdict(list)
     for candidate in order:

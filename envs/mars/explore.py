@@ -201,6 +201,8 @@ class Explorer:
             if self.env.done:
                 return
             action = action.then
+            if _fleeting(action, self.scene):
+                return  # what was walked toward is out of sight: going on would fail by chance
         if action == WAIT:
             self.skills.primitive("noop")
             self.used += 1
@@ -213,8 +215,7 @@ class Explorer:
         elif action is None or not self._affordable(action):
             self._wander()
         else:
-            self._approach(action)
-            if self.env.done:
+            if not self._approach(action) or self.env.done:
                 return
             held = self._held()
             try:
@@ -239,20 +240,38 @@ class Explorer:
             if result.steps == 0 and not t.success:
                 self._wander()
 
-    def _approach(self, action: str) -> None:
+    def _approach(self, action: str) -> bool:
         """Unrecorded moves along the plan to a collect's (or a drink's) material, all but the last
         APPROACH_KEEP: what a long walk meets (a creature in the way, a fall) is no part of what
-        collecting needs, and the record is kept to the collect itself."""
+        collecting needs, and the record is kept to the collect itself. A creature or a plant only
+        remembered is walked toward until it is in view; False when it is not there any more (the
+        action is then not done: it would fail by chance)."""
+        if _fleeting(action, self.scene):
+            walked = False
+            for _ in range(APPROACH_REPLANS):
+                plan = self.scene.plan(_nav_target(action, self.scene))
+                if plan is None or not plan.moves or self.env.done:
+                    break
+                used = self.used
+                self._walk(plan.moves[: max(1, len(plan.moves) - APPROACH_KEEP)])
+                if self.used == used:
+                    break
+                walked = True
+                if not _fleeting(action, self.scene):
+                    return True
+            # never in reach, it fails for certain (and is recorded); walked to and gone, by chance
+            return not (walked and _fleeting(action, self.scene))
         if not action.startswith(("collect(", "drink(")):
-            return
+            return True
         for _ in range(APPROACH_REPLANS):  # a walk stopped by a creature in the way plans around it
             plan = self.scene.plan(_target_of(action))
             if plan is None or len(plan.moves) <= APPROACH_KEEP or self.env.done:
-                return
+                return True
             used = self.used
             self._walk(plan.moves[:-APPROACH_KEEP])
             if self.used == used:
-                return
+                return True
+        return True
 
     def _reachable(self) -> set[str]:
         """What the map memory can reach, less the targets a navigation just failed to reach."""
@@ -982,6 +1001,15 @@ def _target_of(action: str) -> str | None:
     if "(" not in action:
         return None
     return action[action.index("(") + 1: -1]
+
+
+def _fleeting(action: str, scene: Scene) -> bool:
+    """An action on a creature or a plant that is only remembered, not in view now: creatures
+    move, and zombies trample plants, so a walk to where it was fails by chance."""
+    target = _target_of(action)
+    if target is None or target not in CREATURES + ("plant", "ripe_plant"):
+        return False
+    return _nav_target(action, scene) not in scene.visible.values()
 
 
 def _nav_target(action: str, scene: Scene) -> str:

@@ -150,7 +150,8 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     held by chance as needed); plus three (a literal's worth) when it reads a ``weak`` fluent, two
     when it reads the count of a drifting item (a vital's level explains failures by coincidence);
     plus one when it blames holding at least so many of an item (too much of something is seldom why
-    an action fails). A conjunction of ``suspects`` (see :func:`_specific_where_ambiguous`) names one
+    an action fails); plus one when it blames not facing something (one thing is faced at a time, so
+    that holds almost everywhere: what is missing nearby is the likelier cause). A conjunction of ``suspects`` (see :func:`_specific_where_ambiguous`) names one
     cause the data cannot single out and weighs as one literal."""
     entailed = all(lit.family == "lacks" and consumed.get(lit.subject) == lit.k for lit in literals)
     unused_resource = any(lit.family == "lacks" and lit.subject in roles.spent and lit.subject not in consumed for lit in literals)
@@ -158,7 +159,8 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     reads_weak = 3 * any(lit.family in ("holds", "absent") and lit.subject.split("(")[0] in weak for lit in literals)
     vital = 2 * any(lit.family in ("lacks", "holds_at_least") and lit.subject in roles.drifting for lit in literals)
     excess = any(lit.family == "holds_at_least" and lit.subject not in roles.drifting for lit in literals)
-    return 3 * (1 if suspects and literals else len(literals)) + (0 if literals and entailed else 1) + unused_resource + raw + reads_weak + vital + excess
+    unfaced = any(lit.family == "absent" and lit.subject.startswith("facing(") for lit in literals)
+    return 3 * (1 if suspects and literals else len(literals)) + (0 if literals and entailed else 1) + unused_resource + raw + reads_weak + vital + excess + unfaced
 
 
 def _consumed(views: Sequence[StateView], transitions: Sequence[Transition], idx: Sequence[int]) -> dict[str, int]:

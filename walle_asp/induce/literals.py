@@ -52,9 +52,10 @@ class ModeBias(BaseModel):
     decisive_support: int = 3
     max_specific_literals: int = 6
     passive_actions: tuple[str, ...] = ("go_to", "move", "noop")
-    chance_actions: tuple[str, ...] = ("shelter",)
-    """Actions whose inventory changes are what happened meanwhile (a night waited out), not what
-    the action does: the effect inducer gives them chance rules only."""
+    chance_actions: tuple[str, ...] = ("shelter", "sleep")
+    """Actions whose inventory changes are what happened meanwhile (a night waited out, a sleep
+    until woken: hunger, thirst and healing go on for as long as it lasts), not what the action
+    does: the effect inducer gives them chance rules only."""
     max_candidates_per_action: int = 60
 
     @classmethod
