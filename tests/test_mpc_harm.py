@@ -114,6 +114,24 @@ def test_an_action_that_only_ever_failed_sets_a_richer_stock_and_is_retried_wher
     assert isinstance(planner, Planner)
 
 
+def test_a_richer_retry_climbs_to_the_inventory_cap_before_it_gives_up():
+    from walle_asp.agents.planner import INVENTORY_CAP
+    from walle_asp.records import Transition
+
+    run = AgentRun(AgentSpec(kind="walle"), "default", steps=50, seed=0)
+    planner = run._proposer()
+    run._note_outcome(Transition(id="t1", before=["has(coal,1)", "facing(grass)"], action="place(table)", success=False))
+    tried_with = []
+    for _ in range(2 * INVENTORY_CAP):
+        stock = run._stock_for_retries(planner)
+        if not stock:
+            break
+        held = [f"has(coal,{stock['coal']})", "facing(grass)"]
+        assert run._achievement_retry(held, planner) == "place(table)"
+        tried_with.append(stock["coal"])
+    assert tried_with == list(range(2, INVENTORY_CAP + 1)), "one more coal each round, up to the cap (a table may cost four)"
+
+
 def test_a_possible_loss_weighs_by_its_chance():
     rules = """\
 % r_tree_may_hurt: collecting a tree costs 2 health (observed after 15% of successes)

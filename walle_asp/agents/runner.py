@@ -460,9 +460,9 @@ class AgentRun:
     def _stock_targets(self, action: str, planner: Planner) -> dict[str, int]:
         richest = self.richest_failure.get(action, Counter())
         return {
-            item: min(n + 1, STOCK_CAP)
+            item: n + 1
             for item, n in richest.items()
-            if n > 0 and any(a.startswith(("collect(", "drink(")) for a in planner.book.produces.get(item, {}))
+            if 0 < n < STOCK_CAP and any(a.startswith(("collect(", "drink(")) for a in planner.book.produces.get(item, {}))
         }
 
     def _stocking(self) -> list[str]:
@@ -574,8 +574,11 @@ STOCK_CAP = INVENTORY_CAP
 """Crafter's inventory limit: no stock target above it."""
 STOCK_PATIENCE = 150
 """Steps a richer retry waits for its whole stock before it settles for holding more of something."""
-STOCK_ROUNDS = 3
-"""Richer retries of one place or make per run before its stock is given up."""
+STOCK_ROUNDS = STOCK_CAP
+"""Richer retries of one place or make per run before its stock is given up: each holds one more
+of every item than any failure did, so that an item held once at a failure is tried at every
+count up to the cap (a table that costs four coal, first tried with one, needs three rounds after
+that first coal; with three rounds, spent before any coal was held, it was never found)."""
 RETRIED = ("place", "make", "collect", "drink")
 """Kinds of action an experiment tries again after it has only ever failed."""
 
