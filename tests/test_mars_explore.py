@@ -257,3 +257,21 @@ def test_an_explorer_only_remembering_a_creature_walks_to_look_and_records_no_ch
     explorer._act()
     assert [t.action for t in explorer.transitions] == ["eat(cow)"]
     assert explorer._approach("go_to(zombie)") is True
+
+
+def test_probes_never_go_for_an_arrow_in_flight():
+    from test_mars_support import spawn
+
+    from walle_asp.envs.mars.engine import MarsArrow
+
+    explorer = _staged_explorer(ground="grass", radius=6, vitals=9)
+    player = explorer.env.player
+    cell = (int(player.pos[0]) + 2, int(player.pos[1]))
+    explorer.env.engine.world.add(MarsArrow(explorer.env.engine.world, cell, (0, 1), 2, explorer.env.world))
+    spawn(explorer.env, "cow", (0, 2))
+    explorer.scene.observe(explorer.env)
+    assert {"arrow", "cow"} <= set(explorer.scene.visible.values()) and {"arrow", "cow"} <= explorer._reachable()
+    offered = []
+    explorer.rng.choices = lambda actions, weights: offered.extend(actions) or [actions[0]]
+    explorer._probe()
+    assert "attack(cow)" in offered and not [a for a in offered if "arrow" in a]
