@@ -14,10 +14,11 @@ Before solving, candidates that cannot change the optimum are removed, each with
   has no more body literals; among rules covering the same transitions with the same size,
   the most precise, then the one firing on the most failures (explained or not: a make that
   failed without a furnace each time is better told by "no furnace near" than by the table it
-  happened to face at one of those failures), then the smallest id, is kept. Swapping A for B in any answer keeps it
-  feasible (precision was filtered first, so B meets it) and never worsens a priority, so an
-  optimum survives. Precision is not a criterion of the objective, so it only breaks ties here;
-  requiring it would keep more candidates without changing the optimum.
+  happened to face at one of those failures), then the smallest id, is kept. Swapping A for B
+  in any answer keeps it feasible (precision was filtered first, so B meets it) and never
+  worsens a priority, so an optimum survives. Precision and failures fired on are not criteria
+  of the objective, so they only break ties here; requiring them would keep more candidates
+  without changing the optimum.
 
 The mispredicted transitions are then grouped by the set of kept rules that fire on them; a
 group is one atom weighted by its size, which keeps grounding small. Every solve runs

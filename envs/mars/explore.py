@@ -573,7 +573,7 @@ class Explorer:
             if kind in CREATURES and kind in reachable:
                 options.append((f"attack({kind})", 0.5))
                 options.append((f"eat({kind})", 0.4))
-            elif kind in ("plant", "ripe_plant") and kind in reachable:  # not an arrow: in flight, a walk to it fails by chance
+            elif kind in ("plant", "ripe_plant") and kind in reachable:  # never an arrow: it flies on
                 options.append((f"attack({kind})", 0.15))
         if "plant" in known or "ripe_plant" in known:
             options.append(("eat(plant)", 0.4))

@@ -151,8 +151,9 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     when it reads the count of a drifting item (a vital's level explains failures by coincidence);
     plus one when it blames holding at least so many of an item (too much of something is seldom why
     an action fails); plus one when it blames not facing something (one thing is faced at a time, so
-    that holds almost everywhere: what is missing nearby is the likelier cause). A conjunction of ``suspects`` (see :func:`_specific_where_ambiguous`) names one
-    cause the data cannot single out and weighs as one literal."""
+    that holds almost everywhere: what is missing nearby is the likelier cause). A conjunction of
+    ``suspects`` (see :func:`_specific_where_ambiguous`) names one cause the data cannot single out
+    and weighs as one literal."""
     entailed = all(lit.family == "lacks" and consumed.get(lit.subject) == lit.k for lit in literals)
     unused_resource = any(lit.family == "lacks" and lit.subject in roles.spent and lit.subject not in consumed for lit in literals)
     raw = any(lit.family == "lacks" and lit.subject not in roles.tools and lit.subject not in consumed for lit in literals)
