@@ -83,6 +83,7 @@ def test_an_action_that_only_ever_failed_is_tried_again_once_more_is_held():
     rng = random.Random(0)
     assert run._retry(poor) == []
     richer = ["has(coal,4)", "has(health,5)", "facing(grass)"]
+    assert run._retry(["has(coal,4)", "facing(water)"]) == [], "not where a table cannot go, whatever is held"
     assert run._retry(richer) == ["place(table)"]
     assert run._experiment(richer, rng, set()) == "place(table)"
     assert run._retry(richer) == []  # one try per richer state

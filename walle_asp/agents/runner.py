@@ -36,7 +36,7 @@ from ..records import RuleFileHeader, RuleSet, Transition
 from ..worldmodel import WorldModel
 from .beliefs import RecipeBook
 from .mpc import MPC, VITALS
-from .planner import EXPLORE, INVENTORY_CAP, Planner, View
+from .planner import DEFAULT_PLACEABLE, EXPLORE, INVENTORY_CAP, Planner, View
 
 log = logging.getLogger(__name__)
 
@@ -445,13 +445,18 @@ class AgentRun:
 
     def _retry(self, facts: Sequence[str]) -> list[str]:
         """Actions that have only ever failed, now that more of some item is held than at any of
-        their failures: "it always fails" is a guess from poorer states, worth one more try."""
+        their failures: "it always fails" is a guess from poorer states, worth one more try. A place
+        only where the player faces ground it is believed to go on: facing water, a table fails
+        whatever is held, and that failure would count as one with more held."""
         held = _holdings(facts)
         reachable = {f[10:-1] for f in facts if f.startswith("reachable(")}
+        facing = View.of(facts).facing
         out = []
         for action, richest in sorted(self.richest_failure.items()):
             target = action[action.index("(") + 1 : -1] if "(" in action else None
             if action.startswith(("collect(", "drink(")) and target not in reachable:
+                continue
+            if action.startswith("place(") and facing not in DEFAULT_PLACEABLE:
                 continue
             if any(n > richest[i] for i, n in held.items()):
                 out.append(action)
