@@ -541,21 +541,21 @@ class Skills:
         for _ in range(4):
             if self.env.done or self._left() <= 0:
                 return
-            sides = [d for d in self._open_sides() if self.env.engine.world[self._cell(d)][1] is None and self._door(d)]
-            if not sides:
+            doors = {d: door for d in self._open_sides() if self.env.engine.world[self._cell(d)][1] is None and (door := self._door(d))}
+            if not doors:
                 return
             home = self.scene.pos
-            if self._facing() in sides:
-                self.primitive(self._door(self._facing()))
+            if self._facing() in doors:
+                self.primitive(doors[self._facing()])
                 continue
-            for d in sides:
+            for d in doors:
                 back = OPPOSITE[d]
                 if back in self._open_sides():
                     self.primitive(f"move_{back}")
                     if self.scene.pos != home and not self.env.done:
                         self.primitive(f"move_{d}")
-                    if self.scene.pos == home and self._facing() == d and self._door(d):
-                        self.primitive(self._door(d))
+                    if self.scene.pos == home and self._facing() == d and (door := self._door(d)):
+                        self.primitive(door)  # asked again: the steps out and back took time
                     break
             else:
                 return
