@@ -243,3 +243,81 @@ def test_a_station_missing_nearby_weighs_less_than_a_thing_not_faced():
     near, faced = "r_make_wood_sword_no_near_furnace", "r_make_wood_sword_no_facing_furnace"
     assert near in sizes and faced in sizes, sorted(sizes)
     assert sizes[near] < sizes[faced]
+
+
+def _sizes(seen, action):
+    return {c.rule.id: c.size for c in failure_candidates(seen, actions=[action])}
+
+
+def test_something_nearby_weighs_more_as_a_cause_than_a_station_missing():
+    # w310: the one failure at a table without a furnace had grass near, the successes none
+    sword = "make(wood_sword)"
+    made = ["near(table)", "near(furnace)", "has(wood_sword,1)"]
+    seen = [
+        T(1, ["has(wood,1)", "near(table)", "near(grass)", "facing(grass)"], sword, False),
+        T(4, ["has(wood,1)", "near(table)", "near(grass)", "facing(sand)"], sword, False),
+        T(5, ["has(wood,1)", "near(table)", "near(grass)", "facing(table)"], sword, False),
+        T(2, ["has(wood,1)", "near(table)", "near(furnace)", "facing(table)"], sword, True, made + ["facing(table)"]),
+        T(3, ["has(wood,2)", "near(table)", "near(furnace)", "facing(table)"], sword, True, made + ["has(wood,1)", "facing(table)"]),
+    ]
+    sizes = _sizes(seen, sword)
+    crowded, station = "r_make_wood_sword_near_grass", "r_make_wood_sword_no_near_furnace"
+    assert crowded in sizes and station in sizes, sorted(sizes)
+    assert sizes[station] < sizes[crowded]
+
+
+def test_a_station_the_player_puts_down_weighs_less_than_a_material_that_lies_near():
+    sword = "make(wood_sword)"
+    made = ["near(table)", "near(furnace)", "near(diamond)", "has(wood_sword,1)"]
+    seen = [
+        T(1, ["has(wood,1)", "near(table)", "facing(grass)"], sword, False),
+        T(5, ["has(wood,1)", "near(table)", "facing(sand)"], sword, False),
+        T(6, ["has(wood,1)", "near(table)", "facing(table)"], sword, False),
+        T(2, ["has(wood,1)", "near(table)", "near(furnace)", "near(diamond)"], sword, True, made),
+        T(3, ["has(wood,2)", "near(table)", "near(furnace)", "near(diamond)"], sword, True, made + ["has(wood,1)"]),
+        T(4, ["has(stone,1)", "facing(grass)"], "place(furnace)", True, ["facing(furnace)", "near(furnace)"]),
+    ]
+    sizes = _sizes(seen, sword)
+    natural, station = "r_make_wood_sword_no_near_diamond", "r_make_wood_sword_no_near_furnace"
+    assert natural in sizes and station in sizes, sorted(sizes)
+    assert sizes[station] < sizes[natural]
+    without_place = _sizes(seen[:5], sword)
+    assert without_place[station] == without_place[natural]  # nothing put down yet: no telling
+
+
+def test_what_is_faced_weighs_more_for_an_action_that_never_changed_it():
+    # terrain_task: a stone pickaxe tried at a table without a furnace, facing diamond by chance
+    pickaxe = "make(stone_pickaxe)"
+    made = ["has(stone_pickaxe,1)", "near(table)", "near(furnace)", "facing(grass)"]
+    seen = [
+        T(1, ["has(wood,1)", "has(stone,1)", "near(table)", "facing(diamond)", "on(grass)"], pickaxe, False),
+        T(7, ["has(wood,1)", "has(stone,1)", "near(table)", "facing(diamond)", "on(sand)"], pickaxe, False),
+        T(8, ["has(wood,1)", "has(stone,1)", "near(table)", "facing(diamond)", "on(path)"], pickaxe, False),
+        T(2, ["has(wood,1)", "has(stone,1)", "near(table)", "near(furnace)", "facing(grass)"], pickaxe, True, made),
+        T(3, ["has(wood,2)", "has(stone,2)", "near(table)", "near(furnace)", "facing(grass)"], pickaxe, True, made + ["has(wood,1)", "has(stone,1)"]),
+        T(4, ["facing(tree)"], "collect(tree)", True, ["facing(grass)", "has(wood,1)"]),
+    ]
+    sizes = _sizes(seen, pickaxe)
+    faced, station = "r_make_stone_pickaxe_facing_diamond", "r_make_stone_pickaxe_no_near_furnace"
+    assert faced in sizes and station in sizes, sorted(sizes)
+    assert sizes[station] < sizes[faced]
+
+
+def test_a_make_said_to_need_another_tool_weighs_more_than_a_station_missing():
+    # terrain_task: every stone pickaxe was made after a stone sword, so a sword was always held
+    pickaxe = "make(stone_pickaxe)"
+    sword = T(9, ["has(wood,2)", "has(stone,2)", "near(table)", "near(furnace)"], "make(stone_sword)", True,
+              ["has(wood,1)", "has(stone,1)", "has(stone_sword,1)", "near(table)", "near(furnace)"])
+    made = ["has(stone_sword,1)", "has(stone_pickaxe,1)", "near(table)", "near(furnace)"]
+    seen = [
+        T(1, ["has(wood,1)", "has(stone,1)", "near(table)", "facing(grass)"], pickaxe, False),
+        T(4, ["has(wood,1)", "has(stone,1)", "near(table)", "facing(sand)"], pickaxe, False),
+        T(5, ["has(wood,1)", "has(stone,1)", "near(table)", "facing(table)"], pickaxe, False),
+        T(2, ["has(wood,1)", "has(stone,1)", "has(stone_sword,1)", "near(table)", "near(furnace)"], pickaxe, True, made),
+        T(3, ["has(wood,2)", "has(stone,2)", "has(stone_sword,1)", "near(table)", "near(furnace)"], pickaxe, True, made + ["has(wood,1)", "has(stone,1)"]),
+        sword,
+    ]
+    sizes = _sizes(seen, pickaxe)
+    tool, station = "r_make_stone_pickaxe_lacks_stone_sword_1", "r_make_stone_pickaxe_no_near_furnace"
+    assert tool in sizes and station in sizes, sorted(sizes)
+    assert sizes[station] < sizes[tool]

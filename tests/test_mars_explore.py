@@ -275,3 +275,38 @@ def test_probes_never_go_for_an_arrow_in_flight():
     explorer.rng.choices = lambda actions, weights: offered.extend(actions) or [actions[0]]
     explorer._probe()
     assert "attack(cow)" in offered and not [a for a in offered if "arrow" in a]
+
+
+def test_before_a_second_station_is_placed_each_make_that_needs_both_is_tried_without_it():
+    from test_mars_support import put
+
+    ex = importlib.import_module("walle_asp.envs.mars.explore")
+
+    # terrain_task: stone tools need a table and a furnace; with stations only ever seen together
+    # or not at all, nothing would tell which of them a stone sword needs
+    explorer = _staged_explorer("terrain_task", ground="grass", radius=6, vitals=9)
+    put(explorer.env, (1, 1), "table")
+    inventory = explorer.env.player.inventory
+    inventory.update(wood=2, stone=2, coal=4, wood_sword=1)
+    explorer.scene.observe(explorer.env)
+    step = explorer._advance(("make", "stone_sword"), depth=0)
+    assert isinstance(step, ex.Walk) and step.then == "make(stone_pickaxe)", step
+    chosen, choose = iter([step]), explorer._choose
+    explorer._choose = lambda: next(chosen, None) or choose()
+    explorer._act()
+    explorer._act()  # the queued one, right there
+    tried = [(t.action, t.success, sorted(f for f in t.before if f.startswith("near(t") or f.startswith("near(f"))) for t in explorer.transitions]
+    assert tried == [("make(stone_pickaxe)", False, ["near(table)"]), ("make(stone_sword)", False, ["near(table)"])]
+    step = explorer._advance(("make", "stone_sword"), depth=0)
+    assert isinstance(step, ex.Walk) and step.then == "place(furnace)", "each is tried once: then the furnace"
+    inventory.update(wood=0)
+    assert explorer._station_trials("furnace", ("table",)) == [], "a make tried without its items tells nothing"
+
+
+def test_an_item_a_collect_requires_counts_as_held_when_its_outcome_is_left_open():
+    # terrain_survival_task: water is drunk only holding a sapling, which no tool stands in for
+    explorer = _staged_explorer("terrain_survival_task", ground="grass", radius=6, vitals=9)
+    assert explorer._held() == frozenset()
+    explorer.env.player.inventory.update(sapling=1, wood_pickaxe=1)
+    assert explorer._held() == {"sapling", "wood_pickaxe"}
+    assert _staged_explorer(ground="grass")._held() == frozenset(), "default: a sapling is needed by no collect"

@@ -148,6 +148,9 @@ class Explorer:
         # per collect or drink action: the tools held at each success and at each certain failure
         self.outcomes: dict[str, list[tuple[frozenset[str], bool]]] = {}
         self.experimented: set[tuple[str, frozenset[str]]] = set()
+        self.required = tuple(sorted({i for r in world.collect.values() for i in r.require} - set(MAKEABLE)))
+        # per make done holding its items: the stations near it (see _short_of_a_station)
+        self.made_near: set[tuple[str, frozenset[str]]] = set()
         self.transitions: list[Transition] = []
         self.can_exist = _can_exist(world)
         self.habitats = _habitats(world)
@@ -193,6 +196,7 @@ class Explorer:
         self.lost_sites = 0
         self.unseen_seeks = 0
         self._dist_key = None
+        self.queued: tuple[str, tuple[str, ...], list[str]] | None = None
 
     def _act(self) -> None:
         action = self._choose()
@@ -218,6 +222,8 @@ class Explorer:
             if not self._approach(action) or self.env.done:
                 return
             held = self._held()
+            if action.startswith("make(") and self._holds_for(_target_of(action)):
+                self.made_near.add((_target_of(action), self._stations_near()))
             try:
                 result = self.skills.run(action, max_steps=self.left() - 1)
             except EnvError:
@@ -369,6 +375,9 @@ class Explorer:
         urgent = self._survival()
         if urgent is not None:
             return urgent
+        queued = self._queued_trial()
+        if queued is not None:
+            return queued
         if self.rng.random() < EXPERIMENT:
             trial = self._experiment(EXPERIMENT_MOVES)
             if trial is not None:
@@ -582,8 +591,9 @@ class Explorer:
         return self.rng.choices([a for a, _ in options], weights=weights)[0]
 
     def _held(self) -> frozenset[str]:
-        """The tools held: what a collect requires is a tool (see generate.py)."""
-        return frozenset(t for t in MAKEABLE if self._have(t) > 0)
+        """The tools held, and any other item some collect of this world requires (a sapling to
+        drink water): what a collect needs is told apart by what is held when it is tried."""
+        return frozenset(t for t in MAKEABLE + self.required if self._have(t) > 0)
 
     def _open(self, action: str, held: frozenset[str]) -> bool:
         """Whether the outcome of ``action`` holding ``held`` is left open by what was seen, if
@@ -752,7 +762,8 @@ class Explorer:
             short = {i: n for i, n in self.world.place[station].uses.items() if self._have(i) < n}
             if short:
                 return self._gather(short, depth)
-            return self._place(station, anchors=tuple(s for s in rule.nearby if s not in missing))
+            anchors = tuple(s for s in rule.nearby if s not in missing)
+            return self._short_of_a_station(station, anchors, self._place(station, anchors=anchors))
         near = set(self.env.engine.world.nearby(self.env.player.pos, 1)[0])
         if all(s in near for s in rule.nearby) and 0 not in self.scene.pos:
             return f"make({name})"
@@ -761,6 +772,49 @@ class Explorer:
             self.lost_sites += 1
             return None
         return Walk(self.scene.path_to(site) or (), f"make({name})")
+
+    def _short_of_a_station(self, station: str, anchors: tuple[str, ...], step: str | Walk | None) -> str | Walk | None:
+        """Before ``station`` is placed beside ``anchors``: each make that needs exactly those
+        stations and was never done with ``anchors`` alone near, its items held, tried where the
+        player is about to stand (the first at the walk's end, the others right after it).
+        Otherwise stations are only ever seen all together or not at all, and nothing tells which
+        of them a make needs (a stone sword that needs a furnace besides the table)."""
+        beside = anchors and self.anchor_failures.get(station, 0) < ANCHOR_TRIES  # the walk ends by them
+        if not beside or not isinstance(step, Walk) or not step.then.startswith("place("):
+            return step
+        trials = self._station_trials(station, anchors)
+        if not trials:
+            return step
+        self.queued = (station, anchors, trials[1:])
+        return Walk(step.moves, trials[0])
+
+    def _station_trials(self, station: str, anchors: tuple[str, ...]) -> list[str]:
+        out = []
+        for name, rule in sorted(self.world.make.items()):
+            if station in rule.nearby and set(rule.nearby) - {station} == set(anchors) and (name, frozenset(anchors)) not in self.made_near:
+                if self._holds_for(name):
+                    out.append(f"make({name})")
+        return out
+
+    def _holds_for(self, tool: str) -> bool:
+        rule = self.world.make.get(tool)
+        return rule is not None and all(self._have(i) >= n for i, n in rule.uses.items())
+
+    def _queued_trial(self) -> str | None:
+        """The next make queued by _short_of_a_station, while only its ``anchors`` are near."""
+        if self.queued is None:
+            return None
+        station, anchors, trials = self.queued
+        near = self._stations_near()
+        if not trials or near != frozenset(anchors):
+            self.queued = None
+            return None
+        self.queued = (station, anchors, trials[1:])
+        return trials[0] if trials[0] in self._station_trials(station, anchors) else self._queued_trial()
+
+    def _stations_near(self) -> frozenset[str]:
+        near = set(self.env.engine.world.nearby(self.env.player.pos, 1)[0])
+        return frozenset(s for r in self.world.make.values() for s in r.nearby if s in near)
 
     def _gather(self, need: dict[str, int], depth: int) -> str | Walk | None:
         """A step toward holding ``need``: the first item whose source is in reach, else a tool

@@ -126,21 +126,42 @@ class ItemRoles:
     tools: frozenset[str] = frozenset()
     drifting: frozenset[str] = frozenset()
     """Items whose count changes while the player only walks (vitals)."""
+    placed: frozenset[str] = frozenset()
+    """What the player was seen to put down (the argument of a successful ``station_actions`` action)."""
+    facing_actions: frozenset[str] | None = None
+    """Names of the actions some success of which changed what the player faces (a collect, a
+    place): what is faced matters to them; None when not known."""
+    makers: frozenset[str] = frozenset()
+    """Names of the actions some success of which gave a tool (a make)."""
 
 
 def item_roles(transitions: Sequence[Transition], bias: ModeBias, drifting: set[str] = frozenset()) -> ItemRoles:
     spent, made = set(), set()
+    placed = {t.action[len(t.action_name) + 1 : -1] for t in transitions if t.success and t.action_name in bias.station_actions and "(" in t.action}
+    facing_actions = {
+        t.action_name for t in transitions
+        if t.success and t.after and t.action_name not in bias.passive_actions and _faced(t.before) != _faced(t.after)
+    }
+    gains: dict[str, set[str]] = defaultdict(set)
     for t in transitions:
         if t.success and not t.stochastic and t.after and t.action_name not in bias.passive_actions:
             before, after = view_of(t), view_of(Transition(id="after", before=t.after, action=t.action, success=True))
             lost = {i for i, c in before.counts.items() if after.counts.get(i, 0) < c} - set(drifting)
             spent |= lost
+            gained = {i for i, c in after.counts.items() if c > before.counts.get(i, 0)}
+            gains[t.action_name] |= gained
             if lost:
-                made.update(i for i, c in after.counts.items() if c > before.counts.get(i, 0))
-    return ItemRoles(frozenset(spent), frozenset(made - spent - set(drifting)), frozenset(drifting))
+                made.update(gained)
+    tools = frozenset(made - spent - set(drifting))
+    makers = frozenset(name for name, gained in gains.items() if gained & tools)
+    return ItemRoles(frozenset(spent), tools, frozenset(drifting), frozenset(placed), frozenset(facing_actions), makers)
 
 
-def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRoles = ItemRoles(), suspects: bool = False, weak: tuple[str, ...] = ()) -> int:
+def _faced(facts: Sequence[str]) -> set[str]:
+    return {f for f in facts if f.startswith("facing(")}
+
+
+def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRoles = ItemRoles(), suspects: bool = False, weak: tuple[str, ...] = (), action_name: str | None = None) -> int:
     """The size selection minimises: three per literal, plus one unless every literal is a count the
     action is seen to use up (an action that uses two diamonds cannot succeed with fewer: of the
     rules that explain the same failures, that one is the safe guess), plus one when the rule asks
@@ -151,7 +172,15 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     when it reads the count of a drifting item (a vital's level explains failures by coincidence);
     plus one when it blames holding at least so many of an item (too much of something is seldom why
     an action fails); plus one when it blames not facing something (one thing is faced at a time, so
-    that holds almost everywhere: what is missing nearby is the likelier cause). A conjunction of
+    that holds almost everywhere: what is missing nearby is the likelier cause); plus one when it
+    blames something being nearby (what is near seldom stops an action, and grass is near almost
+    everywhere: of "fails near grass" and "fails with no furnace near", the second); plus one when
+    it blames something missing nearby that the player was never seen to put down, once something
+    was (of "no furnace near" and "no diamond near", the station the player places); plus one when
+    it reads what is faced for an action no success of which changed it (a make takes nothing from
+    the cell in front: of "fails facing diamond" and "fails with no furnace near", the second); plus
+    one when an action that gives a tool is said to need another tool (tools are made of materials
+    at stations: a stone sword made before every stone pickaxe is held there by chance). A conjunction of
     ``suspects`` (see :func:`_specific_where_ambiguous`) names one cause the data cannot single out
     and weighs as one literal."""
     entailed = all(lit.family == "lacks" and consumed.get(lit.subject) == lit.k for lit in literals)
@@ -161,7 +190,17 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     vital = 2 * any(lit.family in ("lacks", "holds_at_least") and lit.subject in roles.drifting for lit in literals)
     excess = any(lit.family == "holds_at_least" and lit.subject not in roles.drifting for lit in literals)
     unfaced = any(lit.family == "absent" and lit.subject.startswith("facing(") for lit in literals)
-    return 3 * (1 if suspects and literals else len(literals)) + (0 if literals and entailed else 1) + unused_resource + raw + reads_weak + vital + excess + unfaced
+    crowded = any(lit.family == "holds" and lit.subject.startswith("near(") for lit in literals)
+    unplaced = bool(roles.placed) and any(lit.family == "absent" and lit.subject.startswith("near(") and lit.subject[5:-1] not in roles.placed for lit in literals)
+    blind = (
+        action_name is not None and roles.facing_actions is not None and action_name not in roles.facing_actions
+        and any(lit.family in ("holds", "absent") and lit.subject.startswith("facing(") for lit in literals)
+    )
+    tool_for_tool = action_name in roles.makers and any(lit.family == "lacks" and lit.subject in roles.tools for lit in literals)
+    return (
+        3 * (1 if suspects and literals else len(literals)) + (0 if literals and entailed else 1)
+        + unused_resource + raw + reads_weak + vital + excess + unfaced + crowded + unplaced + blind + tool_for_tool
+    )
 
 
 def _consumed(views: Sequence[StateView], transitions: Sequence[Transition], idx: Sequence[int]) -> dict[str, int]:
@@ -278,7 +317,7 @@ def failure_candidates(
                 found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision))
         else:
             found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision))
-        weighed = [(literals, pos, _weight(literals, consumed, roles, suspects, bias.weak_fluent_names)) for literals, pos, suspects in found]
+        weighed = [(literals, pos, _weight(literals, consumed, roles, suspects, bias.weak_fluent_names, action.split("(")[0])) for literals, pos, suspects in found]
         weighed.sort(key=lambda f: (-f[1].bit_count(), f[2], [lit.sort_key for lit in f[0]]))
         argument = _argument(action) if bias.lift else None
         for literals, pos, weight in weighed[: bias.max_candidates_per_action]:

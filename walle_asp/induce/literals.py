@@ -56,6 +56,9 @@ class ModeBias(BaseModel):
     """Actions whose inventory changes are what happened meanwhile (a night waited out, a sleep
     until woken: hunger, thirst and healing go on for as long as it lasts), not what the action
     does: the effect inducer gives them chance rules only."""
+    station_actions: tuple[str, ...] = ("place",)
+    """Actions that put their argument down near the player: what a missing-nearby literal is
+    likeliest to be about (see failures._weight)."""
     max_candidates_per_action: int = 60
 
     @classmethod
