@@ -1,5 +1,6 @@
 """The symbolic inducer: failure bodies from the mode bias, effects, and what it refuses to guess."""
 
+from walle_asp.consistency import check
 from walle_asp.induce.effects import effect_candidates
 from walle_asp.induce.failures import failure_candidates
 from walle_asp.induce.literals import ModeBias
@@ -321,3 +322,64 @@ def test_a_make_said_to_need_another_tool_weighs_more_than_a_station_missing():
     tool, station = "r_make_stone_pickaxe_lacks_stone_sword_1", "r_make_stone_pickaxe_no_near_furnace"
     assert tool in sizes and station in sizes, sorted(sizes)
     assert sizes[station] < sizes[tool]
+
+
+def test_a_gain_is_claimed_only_where_it_fits_under_the_inventory_cap():
+    # w411: drinking lava gives two drink; training never drank at the cap, the fresh episodes did
+    sips = [T(i, [f"has(drink,{n})", "facing(lava)"], "drink(lava)", True, [f"has(drink,{n + 2})", "facing(lava)"]) for i, n in enumerate((1, 3, 5))]
+    rules = {c.rule.id: c for c in effect_candidates(sips)}
+    gain = rules["r_drink_lava_gains_drink_2"]
+    assert gain.rule.clause == "effect(r_drink_lava_gains_drink_2,T,gained(drink,2)) :- occurs(T,drink(lava)), count(T,drink,N), N < 8, not failed(T)."
+    assert gain.size == 0, "the cap's guard is no literal of the rule's: it costs nothing in selection"
+    assert "r_drink_lava_gains_drink_2" in {c.rule.id for c in effect_candidates(sips, ModeBias(inventory_cap=None))}
+    assert "N < 8" not in next(c for c in effect_candidates(sips, ModeBias(inventory_cap=None)) if c.rule.id == gain.rule.id).rule.clause
+
+
+def test_a_gain_that_fills_the_inventory_up_to_the_cap_is_read_as_one_gain():
+    # w410: a cow gives six food, or what fills the inventory up to nine
+    meals = [T(i, [f"has(food,{n})", "facing(cow)"], "eat(cow)", True, [f"has(food,{min(9, n + 6)})", "facing(grass)"]) for i, n in enumerate((1, 2, 3, 5, 7))]
+    rules = {c.rule.id: c.rule for c in effect_candidates(meals)}
+    assert set(rules) >= {"r_eat_cow_gains_food_6_to_cap_below", "r_eat_cow_gains_food_6_to_cap_above"}, sorted(rules)
+    assert not [r for r in rules if r.startswith("r_eat_cow_gains_food_") and "to_cap" not in r], sorted(rules)
+    assert rules["r_eat_cow_gains_food_6_to_cap_above"].clause == (
+        "effect(r_eat_cow_gains_food_6_to_cap_above,T,gained(food,M)) :- occurs(T,eat(cow)), count(T,food,N), N > 3, N < 9, M = 9-N, not failed(T)."
+    )
+    assert rules["r_eat_cow_gains_food_6_to_cap_below"].kind == "effect"
+    gate_text("\n".join(r.clause for r in rules.values()) + "\n")
+    checked = check([gate_text("\n".join(r.clause for r in rules.values()) + "\n")], meals + [T(9, ["has(food,8)"], "eat(cow)", True, ["has(food,9)"])])
+    assert checked.ok, [r for r in checked.rules if r.contradicts]
+
+
+def test_an_item_that_changes_after_a_certain_failure_drifts():
+    from walle_asp.induce.failures import drifting_items
+
+    hungry = [T(1, ["has(food,5)", "has(wood,1)"], "collect(stone)", False, ["has(food,4)", "has(wood,1)"])]
+    assert drifting_items(hungry, ModeBias()) == {"food"}
+    spent = [T(2, ["has(wood,2)", "facing(grass)"], "place(table)", True, ["has(wood,1)", "facing(table)"])]
+    assert drifting_items(spent, ModeBias()) == set()
+
+
+def test_for_a_make_the_suspect_is_a_station_put_down_before_a_tool_held_by_chance():
+    # w406: the only wood pickaxe was made at a table and a furnace, holding a wood sword made before
+    pickaxe = "make(wood_pickaxe)"
+    seen = [
+        T(1, ["has(wood,3)", "near(table)"], pickaxe, False),
+        T(2, ["has(wood,3)"], pickaxe, False),
+        T(3, ["has(wood,1)", "has(wood_sword,1)", "near(table)", "near(furnace)"], pickaxe, True, ["has(wood_sword,1)", "has(wood_pickaxe,1)", "near(table)", "near(furnace)"]),
+        T(4, ["has(wood,2)", "near(table)"], "make(wood_sword)", True, ["has(wood,1)", "has(wood_sword,1)", "near(table)"]),
+        T(5, ["has(stone,1)", "facing(grass)"], "place(furnace)", True, ["facing(furnace)", "near(furnace)"]),
+    ]
+    cands = {c.rule.id for c in failure_candidates(seen, actions=[pickaxe])}
+    assert "r_make_wood_pickaxe_no_near_furnace" in cands, sorted(cands)
+    assert "r_make_wood_pickaxe_lacks_wood_sword_1" not in cands
+
+
+def test_what_a_make_was_asked_for_is_a_tool_a_collect_may_need_before_it_is_ever_made():
+    # w412: coal needs an iron pickaxe, which training tried to make and never did
+    coal = [T(i, ["has(wood_pickaxe,1)", "has(stone_pickaxe,1)"], "collect(coal)", False) for i in range(1, 4)]
+    coal.append(T(4, ["has(wood_pickaxe,1)"], "collect(coal)", False))
+    stone = T(5, ["has(wood,1)", "has(stone,1)", "near(table)"], "make(stone_pickaxe)", True, ["has(stone_pickaxe,1)", "near(table)"])
+    never = T(6, ["has(wood,1)", "near(table)"], "make(iron_pickaxe)", False)
+    cands = ids(failure_candidates(coal + [MAKE_PICKAXE, stone, never], actions=["collect(coal)"]))
+    assert cands == ["r_collect_coal_lacks_iron_pickaxe_1"], cands
+    assert "r_collect_coal_always" in ids(failure_candidates(coal + [MAKE_PICKAXE, stone], actions=["collect(coal)"]))

@@ -87,7 +87,9 @@ def effect_candidates(transitions: Sequence[Transition], bias: ModeBias = ModeBi
         if len(rows) < MIN_OBSERVED:
             continue
         chance_only = drifting | _items_changed(rows) if action.split("(", 1)[0] in bias.chance_actions else drifting
-        out.extend(_inventory_effects(action, rows, chance_only, background, total, passive_rate, learner))
+        capped, filled = _capped_gains(action, rows, chance_only, bias.inventory_cap, learner)
+        out.extend(capped)
+        out.extend(_inventory_effects(action, rows, chance_only, background, total, passive_rate, learner, bias.inventory_cap, filled))
         out.extend(_capped_losses(action, rows, drifting, learner))
         out.extend(_fluent_effects(action, rows, bias, learner))
     return out
@@ -97,18 +99,19 @@ def _items_changed(rows) -> set[str]:
     return {_item(e) for b, a in rows for e in inventory_changes(b, a)}
 
 
-def _inventory_effects(action, rows, drifting, background, total, passive_rate, learner) -> list[Candidate]:
+def _inventory_effects(action, rows, drifting, background, total, passive_rate, learner, cap=None, filled=frozenset()) -> list[Candidate]:
+    """``filled``: items whose gains _capped_gains read as one gain up to the cap."""
     out = []
     changes = [inventory_changes(b, a) for b, a in rows]
     counts = Counter(e for c in changes for e in c)
     for effect, seen in sorted(counts.items()):
-        if seen < MIN_OBSERVED:
-            continue
         item = _item(effect)
+        if seen < MIN_OBSERVED or (item in filled and effect.startswith("gained(")):
+            continue
         base = f"r_{_slug(action)}_{_effect_slug(effect)}"
         if item not in drifting:
             if seen == len(rows):
-                out.append(_candidate(base, action, effect, (), seen, learner, "effect"))
+                out.append(_candidate(base, action, effect, _under_cap(effect, cap), seen, learner, "effect", size=0))
                 continue
             guard = _count_guard([b for b, _ in rows], [effect in c for c in changes], item)
             if guard is not None:
@@ -121,6 +124,53 @@ def _inventory_effects(action, rows, drifting, background, total, passive_rate, 
         if freq >= MIN_CHANCE and freq >= 3 * elsewhere and (item not in drifting or seen >= 3):
             out.append(_candidate(f"r_{_slug(action)}_may_{_effect_slug(effect)}", action, effect, (), seen, learner, "may", freq))
     return out
+
+
+def _under_cap(effect: str, cap: int | None) -> tuple[Literal, ...]:
+    """The guard a gain of K needs under an inventory cap: fewer than cap - K + 1 held (at the cap
+    an inventory gains nothing, though no training transition may have been there)."""
+    if cap is None or not effect.startswith("gained("):
+        return ()
+    amount = int(effect[:-1].rpartition(",")[2])
+    return (Literal("lacks", _item(effect), cap - amount + 1),) if 0 < amount <= cap else ()
+
+
+def _capped_gains(action, rows, drifting, cap, learner) -> tuple[list[Candidate], frozenset[str]]:
+    """A gain of K of an item that fills the inventory up to its cap when fewer than K would fit
+    (eating a cow gives six food, or what is left to nine): the amounts differ with what was held,
+    so no single ``gained(I,N)`` fits every success. Two rules, K where it fits and the rest up to
+    the cap above that, when the cap was seen to bite and that reading fits most successes (all of
+    them, for certain rules; chance rules for a drifting item, which may be off by one)."""
+    out: list[Candidate] = []
+    filled = set()
+    if cap is None or len(rows) < MIN_OBSERVED:
+        return out, frozenset()
+    items = sorted({i for b, a in rows for i, c in a.counts.items() if c > b.counts.get(i, 0)})
+    for item in items:
+        gains = [(b.counts.get(item, 0), a.counts.get(item, 0) - b.counts.get(item, 0)) for b, a in rows]
+        k = max(d for _, d in gains)
+        tolerance = 1 if item in drifting else 0
+        full = sum(1 for n, d in gains if d == k and n + k <= cap)
+        bitten = [(n, d) for n, d in gains if n + k > cap]
+        if k < 2 or full < MIN_OBSERVED or not any(d == cap - n for n, d in bitten):
+            continue
+        fits = sum(1 for n, d in gains if abs(d - min(k, cap - n)) <= tolerance)
+        if fits < CAPPED_SHARE * len(rows):
+            continue
+        kind = "effect" if item not in drifting and fits == len(rows) else "may"
+        freq = None if kind == "effect" else fits / len(rows)
+        base = f"r_{_slug(action)}_gains_{_slug(item)}_{k}_to_cap"
+        words = f"{action} gives {k} {item}, or what fills it up to {cap}" + (f" (observed after {freq:.0%} of successes)" if freq is not None else "")
+        clauses = (
+            (f"{base}_below", f"gained({item},{k})", f"count(T,{item},N), N < {cap - k + 1}"),
+            (f"{base}_above", f"gained({item},M)", f"count(T,{item},N), N > {cap - k}, N < {cap}, M = {cap}-N"),
+        )
+        for rid, effect, guard in clauses:
+            clause = f"{kind}({rid},T,{effect}) :- occurs(T,{action}), {guard}, not failed(T)."
+            rule = Rule(id=rid, kind=kind, clause=clause, gloss=words, provenance=Provenance(learner=learner, support=fits))
+            out.append(Candidate(rule, 1, fits))
+        filled.add(item)
+    return out, frozenset(filled)
 
 
 def _capped_losses(action, rows, drifting, learner) -> list[Candidate]:
@@ -185,7 +235,7 @@ def _count_guard(views: Sequence[StateView], shows: Sequence[bool], item: str) -
     return None
 
 
-def _candidate(rid: str, action: str, effect: str, guard: tuple[Literal, ...], seen: int, learner: str, kind: str, freq: float | None = None) -> Candidate:
+def _candidate(rid: str, action: str, effect: str, guard: tuple[Literal, ...], seen: int, learner: str, kind: str, freq: float | None = None, size: int | None = None) -> Candidate:
     if len(rid) > 72:
         rid = rid[:60].rstrip("_") + "_" + hashlib.sha1(rid.encode()).hexdigest()[:8]
     body = [f"occurs(T,{action})"] + [g.asp("N") for g in guard] + ["not failed(T)"]
@@ -194,4 +244,4 @@ def _candidate(rid: str, action: str, effect: str, guard: tuple[Literal, ...], s
     if freq is not None:
         gloss += f" (observed after {freq:.0%} of successes)"
     rule = Rule(id=rid, kind=kind, clause=f"{head}({rid},T,{effect}) :- {', '.join(body)}.", gloss=gloss, provenance=Provenance(learner=learner, support=seen))
-    return Candidate(rule, len(guard), seen)
+    return Candidate(rule, len(guard) if size is None else size, seen)

@@ -108,19 +108,32 @@ def _merge_equal(literals: list[Literal], cover: dict[Literal, tuple[int, int]],
 
 
 def drifting_items(transitions: Sequence[Transition], bias: ModeBias) -> set[str]:
-    """Items whose count changes during the passive actions (navigation): they drift on their own."""
+    """Items whose count changes during the passive actions (navigation) or after a certain
+    failure (a failed action takes and gives nothing), or drops by one after some but not all
+    successes of each of two actions or more (hunger that strikes during a long collect, when walks
+    are seldom recorded): they drift on their own."""
     out = set()
+    drops: dict[str, dict[str, list[bool]]] = defaultdict(lambda: defaultdict(list))
     for t in transitions:
-        if t.action_name in bias.passive_actions and t.after:
-            before, after = view_of(t), view_of(Transition(id="after", before=t.after, action=t.action, success=True))
+        if not t.after:
+            continue
+        before, after = view_of(t), view_of(Transition(id="after", before=t.after, action=t.action, success=True))
+        if t.action_name in bias.passive_actions or (not t.success and not t.stochastic):
             out.update(i for i in set(before.counts) | set(after.counts) if before.counts.get(i, 0) != after.counts.get(i, 0))
+        elif t.success and not t.stochastic:
+            for item in set(before.counts) | set(after.counts):
+                drops[item][t.action].append(before.counts.get(item, 0) - after.counts.get(item, 0) == 1)
+    for item, by_action in drops.items():
+        if sum(1 for seen in by_action.values() if any(seen) and not all(seen)) >= 2:
+            out.add(item)
     return out
 
 
 @dataclass(frozen=True)
 class ItemRoles:
     """What the transitions show items to be: ``spent``, used up by some action (resources);
-    ``tools``, made by an action that used up other items and never used up themselves."""
+    ``tools``, made by an action that used up other items and never used up themselves, and what
+    such an action was ever asked to make."""
 
     spent: frozenset[str] = frozenset()
     tools: frozenset[str] = frozenset()
@@ -154,6 +167,8 @@ def item_roles(transitions: Sequence[Transition], bias: ModeBias, drifting: set[
                 made.update(gained)
     tools = frozenset(made - spent - set(drifting))
     makers = frozenset(name for name, gained in gains.items() if gained & tools)
+    # what a maker was ever asked for is a tool too, made or not yet (an iron pickaxe that coal needs)
+    tools |= {t.action[len(t.action_name) + 1 : -1] for t in transitions if t.action_name in makers and "(" in t.action} - spent - set(drifting)
     return ItemRoles(frozenset(spent), tools, frozenset(drifting), frozenset(placed), frozenset(facing_actions), makers)
 
 
@@ -219,13 +234,15 @@ def _consumed(views: Sequence[StateView], transitions: Sequence[Transition], idx
     return {item: next(iter(ds)) for item, ds in amounts.items() if len(ds) == 1}
 
 
-def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: dict[str, int], bias: ModeBias, roles: ItemRoles = ItemRoles()) -> list[tuple[tuple[Literal, ...], int, bool]]:
+def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: dict[str, int], bias: ModeBias, roles: ItemRoles = ItemRoles(), maker: bool = False) -> list[tuple[tuple[Literal, ...], int, bool]]:
     """One-literal bodies; where several explain exactly the same few failures (fewer than
     ``decisive_support``) and no success tells them apart by what it used up, their conjunction
     instead: the data cannot tell which one is the cause, and the most specific rule claims
     failure only where every suspect is present. Where some suspects are a missing tool (else a
     missing item no action used up), the conjunction is of those alone: a missing tool is the
-    likelier cause than a missing resource or what happened to be nearby."""
+    likelier cause than a missing resource or what happened to be nearby. For an action that gives
+    a tool (``maker``), the stations missing nearby that the player puts down come first: tools are
+    made of materials at stations, and a tool made earlier is held there by chance."""
     by_cover: dict[int, list[Literal]] = defaultdict(list)
     for lit in alone:
         by_cover[cover[lit][0]].append(lit)
@@ -234,7 +251,8 @@ def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: d
         entailed = any(lit.family == "lacks" and consumed.get(lit.subject) == lit.k for lit in group)
         if len(group) > 1 and pos.bit_count() < bias.decisive_support and not entailed:
             lacking = [lit for lit in group if lit.family == "lacks"]
-            group = [lit for lit in lacking if lit.subject in roles.tools] or [lit for lit in lacking if lit.subject not in roles.spent] or group
+            stations = [lit for lit in group if lit.family == "absent" and lit.subject.startswith("near(") and lit.subject[5:-1] in roles.placed] if maker else []
+            group = stations or [lit for lit in lacking if lit.subject in roles.tools] or [lit for lit in lacking if lit.subject not in roles.spent] or group
             group = sorted(group, key=lambda lit: lit.sort_key)[: bias.max_specific_literals]
             out.append((tuple(group), pos, True))
         else:
@@ -242,7 +260,7 @@ def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: d
     return out
 
 
-def _enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision) -> list[tuple[tuple[Literal, ...], int, bool]]:
+def _enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker=False) -> list[tuple[tuple[Literal, ...], int, bool]]:
     """Bodies of one and two literals from the mode bias that explain failures of one action."""
     found: list[tuple[tuple[Literal, ...], int, bool]] = []
     lits = candidate_literals(views, [idx[p] for p in fail_pos], bias, items, roles.drifting)
@@ -257,7 +275,7 @@ def _enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items,
         return p >= bias.min_support and p >= min_precision * (p + n)
 
     alone = [lit for lit in lits if precise(*cover[lit])]
-    found.extend(_specific_where_ambiguous(alone, cover, consumed, bias, roles))
+    found.extend(_specific_where_ambiguous(alone, cover, consumed, bias, roles, maker))
     if bias.max_literals >= 2 and ok_mask:
         rest = [lit for lit in lits if lit not in set(alone) and cover[lit][1]]
         rest.sort(key=lambda lit: (-cover[lit][0].bit_count(), lit.sort_key))
@@ -310,13 +328,14 @@ def failure_candidates(
         ok_mask = sum(1 << p for p, i in enumerate(idx) if transitions[i].success)
         found: list[tuple[tuple[Literal, ...], int, bool]] = []
         consumed = _consumed(views, transitions, idx)
+        maker = action.split("(")[0] in roles.makers
         if ok_mask == 0:
             found = _missing_tools(views, [idx[p] for p in fail_pos], fail_mask, roles, bias)
             if not found and len(fail_pos) >= bias.min_unexplained:
                 found.append(((), fail_mask, False))
-                found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision))
+                found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker))
         else:
-            found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision))
+            found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker))
         weighed = [(literals, pos, _weight(literals, consumed, roles, suspects, bias.weak_fluent_names, action.split("(")[0])) for literals, pos, suspects in found]
         weighed.sort(key=lambda f: (-f[1].bit_count(), f[2], [lit.sort_key for lit in f[0]]))
         argument = _argument(action) if bias.lift else None

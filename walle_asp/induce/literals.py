@@ -56,6 +56,9 @@ class ModeBias(BaseModel):
     """Actions whose inventory changes are what happened meanwhile (a night waited out, a sleep
     until woken: hunger, thirst and healing go on for as long as it lasts), not what the action
     does: the effect inducer gives them chance rules only."""
+    inventory_cap: int | None = 9
+    """No item is held above it (Crafter's inventory limit): a gain of K is claimed only where it
+    fits under the cap, and a gain that fills the inventory up to it is read as one gain."""
     station_actions: tuple[str, ...] = ("place",)
     """Actions that put their argument down near the player: what a missing-nearby literal is
     likeliest to be about (see failures._weight)."""
