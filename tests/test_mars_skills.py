@@ -123,7 +123,7 @@ def test_sleep_runs_until_woken_and_counts_its_steps():
     assert "has(energy,9)" in result.transition.after
 
 
-def test_eating_a_plant_needs_it_ripe_and_creatures_are_stochastic():
+def test_eating_a_plant_needs_it_ripe_and_a_creature_is_chance_until_it_is_dead():
     env, skills = _skills()
     plant = spawn(env, "plant", (1, 0))
     skills.scene.observe(env)
@@ -137,7 +137,12 @@ def test_eating_a_plant_needs_it_ripe_and_creatures_are_stochastic():
     cow.health = 1
     skills.scene.observe(env)
     t = skills.run("eat(cow)").transition
-    assert t.success and t.stochastic and "facing(cow)" in t.before
+    assert t.success and not t.stochastic and "facing(cow)" in t.before, "it died: eating it is the world's rule"
+    cow = spawn(env, "cow", (0, 1))
+    cow.health = 9
+    skills.scene.observe(env)
+    t = skills.run("eat(cow)", max_steps=1).transition
+    assert not t.success and t.stochastic, "the blows did not kill it: that was chance"
 
 
 def test_killing_a_defeatable_creature_is_not_eating_it():
@@ -147,6 +152,7 @@ def test_killing_a_defeatable_creature_is_not_eating_it():
     skills.scene.observe(env)
     t = skills.run("eat(zombie)").transition
     assert not t.success and t.feedback.endswith("zombie died. ")
+    assert not t.stochastic, "dead and not eaten: a certain failure a rule can predict"
 
 
 def test_bad_actions_are_refused_with_the_expected_form():

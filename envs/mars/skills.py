@@ -290,7 +290,9 @@ class Skills:
                 killed, ate = True, outcome.ate
                 break
         success = killed and (ate or not need_eatable)
-        return before, observation, term, success, feedback or "no steps left", True
+        # chance decides whether the blows kill (the creature may flee); once it is dead, whether
+        # it was eaten is the world's rule
+        return before, observation, term, success, feedback or "no steps left", not killed
 
     # ------------------------------------------------------------------ the night
 
