@@ -138,7 +138,7 @@ class ItemRoles:
     spent: frozenset[str] = frozenset()
     tools: frozenset[str] = frozenset()
     drifting: frozenset[str] = frozenset()
-    """Items whose count changes while the player only walks (vitals)."""
+    """Items that drift on their own, such as vitals (see drifting_items)."""
     placed: frozenset[str] = frozenset()
     """What the player was seen to put down (the argument of a successful ``station_actions`` action)."""
     facing_actions: frozenset[str] | None = None
