@@ -250,6 +250,13 @@ def _sizes(seen, action):
     return {c.rule.id: c.size for c in failure_candidates(seen, actions=[action])}
 
 
+def _assert_lighter(seen, action, lighter, heavier):
+    """Both rules are candidates, and ``lighter`` weighs less: selection keeps it."""
+    sizes = _sizes(seen, action)
+    assert lighter in sizes and heavier in sizes, sorted(sizes)
+    assert sizes[lighter] < sizes[heavier]
+
+
 def test_something_nearby_weighs_more_as_a_cause_than_a_station_missing():
     # w310: the one failure at a table without a furnace had grass near, the successes none
     sword = "make(wood_sword)"
@@ -261,10 +268,7 @@ def test_something_nearby_weighs_more_as_a_cause_than_a_station_missing():
         T(2, ["has(wood,1)", "near(table)", "near(furnace)", "facing(table)"], sword, True, made + ["facing(table)"]),
         T(3, ["has(wood,2)", "near(table)", "near(furnace)", "facing(table)"], sword, True, made + ["has(wood,1)", "facing(table)"]),
     ]
-    sizes = _sizes(seen, sword)
-    crowded, station = "r_make_wood_sword_near_grass", "r_make_wood_sword_no_near_furnace"
-    assert crowded in sizes and station in sizes, sorted(sizes)
-    assert sizes[station] < sizes[crowded]
+    _assert_lighter(seen, sword, "r_make_wood_sword_no_near_furnace", "r_make_wood_sword_near_grass")
 
 
 def test_a_station_the_player_puts_down_weighs_less_than_a_material_that_lies_near():
@@ -278,10 +282,8 @@ def test_a_station_the_player_puts_down_weighs_less_than_a_material_that_lies_ne
         T(3, ["has(wood,2)", "near(table)", "near(furnace)", "near(diamond)"], sword, True, made + ["has(wood,1)"]),
         T(4, ["has(stone,1)", "facing(grass)"], "place(furnace)", True, ["facing(furnace)", "near(furnace)"]),
     ]
-    sizes = _sizes(seen, sword)
-    natural, station = "r_make_wood_sword_no_near_diamond", "r_make_wood_sword_no_near_furnace"
-    assert natural in sizes and station in sizes, sorted(sizes)
-    assert sizes[station] < sizes[natural]
+    station, natural = "r_make_wood_sword_no_near_furnace", "r_make_wood_sword_no_near_diamond"
+    _assert_lighter(seen, sword, station, natural)
     without_place = _sizes(seen[:5], sword)
     assert without_place[station] == without_place[natural]  # nothing put down yet: no telling
 
@@ -298,10 +300,7 @@ def test_what_is_faced_weighs_more_for_an_action_that_never_changed_it():
         T(3, ["has(wood,2)", "has(stone,2)", "near(table)", "near(furnace)", "facing(grass)"], pickaxe, True, made + ["has(wood,1)", "has(stone,1)"]),
         T(4, ["facing(tree)"], "collect(tree)", True, ["facing(grass)", "has(wood,1)"]),
     ]
-    sizes = _sizes(seen, pickaxe)
-    faced, station = "r_make_stone_pickaxe_facing_diamond", "r_make_stone_pickaxe_no_near_furnace"
-    assert faced in sizes and station in sizes, sorted(sizes)
-    assert sizes[station] < sizes[faced]
+    _assert_lighter(seen, pickaxe, "r_make_stone_pickaxe_no_near_furnace", "r_make_stone_pickaxe_facing_diamond")
 
 
 def test_a_make_said_to_need_another_tool_weighs_more_than_a_station_missing():
@@ -318,10 +317,7 @@ def test_a_make_said_to_need_another_tool_weighs_more_than_a_station_missing():
         T(3, ["has(wood,2)", "has(stone,2)", "has(stone_sword,1)", "near(table)", "near(furnace)"], pickaxe, True, made + ["has(wood,1)", "has(stone,1)"]),
         sword,
     ]
-    sizes = _sizes(seen, pickaxe)
-    tool, station = "r_make_stone_pickaxe_lacks_stone_sword_1", "r_make_stone_pickaxe_no_near_furnace"
-    assert tool in sizes and station in sizes, sorted(sizes)
-    assert sizes[station] < sizes[tool]
+    _assert_lighter(seen, pickaxe, "r_make_stone_pickaxe_no_near_furnace", "r_make_stone_pickaxe_lacks_stone_sword_1")
 
 
 def test_a_gain_is_claimed_only_where_it_fits_under_the_inventory_cap():

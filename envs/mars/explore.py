@@ -149,6 +149,7 @@ class Explorer:
         self.outcomes: dict[str, list[tuple[frozenset[str], bool]]] = {}
         self.experimented: set[tuple[str, frozenset[str]]] = set()
         self.required = tuple(sorted({i for r in world.collect.values() for i in r.require} - set(MAKEABLE)))
+        self.stations = frozenset(s for r in world.make.values() for s in r.nearby)
         # per make done holding its items: the stations near it (see _short_of_a_station)
         self.made_near: set[tuple[str, frozenset[str]]] = set()
         self.transitions: list[Transition] = []
@@ -813,8 +814,7 @@ class Explorer:
         return trials[0] if trials[0] in self._station_trials(station, anchors) else self._queued_trial()
 
     def _stations_near(self) -> frozenset[str]:
-        near = set(self.env.engine.world.nearby(self.env.player.pos, 1)[0])
-        return frozenset(s for r in self.world.make.values() for s in r.nearby if s in near)
+        return self.stations & set(self.env.engine.world.nearby(self.env.player.pos, 1)[0])
 
     def _gather(self, need: dict[str, int], depth: int) -> str | Walk | None:
         """A step toward holding ``need``: the first item whose source is in reach, else a tool

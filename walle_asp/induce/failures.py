@@ -328,7 +328,8 @@ def failure_candidates(
         ok_mask = sum(1 << p for p, i in enumerate(idx) if transitions[i].success)
         found: list[tuple[tuple[Literal, ...], int, bool]] = []
         consumed = _consumed(views, transitions, idx)
-        maker = action.split("(")[0] in roles.makers
+        name = action.split("(")[0]
+        maker = name in roles.makers
         if ok_mask == 0:
             found = _missing_tools(views, [idx[p] for p in fail_pos], fail_mask, roles, bias)
             if not found and len(fail_pos) >= bias.min_unexplained:
@@ -336,7 +337,7 @@ def failure_candidates(
                 found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker))
         else:
             found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker))
-        weighed = [(literals, pos, _weight(literals, consumed, roles, suspects, bias.weak_fluent_names, action.split("(")[0])) for literals, pos, suspects in found]
+        weighed = [(literals, pos, _weight(literals, consumed, roles, suspects, bias.weak_fluent_names, name)) for literals, pos, suspects in found]
         weighed.sort(key=lambda f: (-f[1].bit_count(), f[2], [lit.sort_key for lit in f[0]]))
         argument = _argument(action) if bias.lift else None
         for literals, pos, weight in weighed[: bias.max_candidates_per_action]:
