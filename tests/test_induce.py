@@ -379,3 +379,35 @@ def test_what_a_make_was_asked_for_is_a_tool_a_collect_may_need_before_it_is_eve
     cands = ids(failure_candidates(coal + [MAKE_PICKAXE, stone, never], actions=["collect(coal)"]))
     assert cands == ["r_collect_coal_lacks_iron_pickaxe_1"], cands
     assert "r_collect_coal_always" in ids(failure_candidates(coal + [MAKE_PICKAXE, stone], actions=["collect(coal)"]))
+
+
+def test_a_make_never_seen_to_work_may_lack_a_station_and_not_a_tool():
+    # w606: a wood sword needs a furnace besides the table and never worked in training; the tools
+    # missing at its failures are no better a guess than the furnace missing
+    sword = "make(wood_sword)"
+    seen = [
+        T(1, ["has(stone,4)", "facing(grass)"], "place(furnace)", True, ["facing(furnace)"]),
+        T(2, ["has(wood,1)", "near(table)"], "make(wood_pickaxe)", True, ["near(table)", "has(wood_pickaxe,1)"]),
+        T(3, ["has(wood,1)", "has(coal,8)", "has(stone_sword,1)", "near(furnace)"], sword, False),
+        T(4, ["has(wood,3)", "has(stone_sword,1)", "near(table)"], sword, False),
+        T(5, ["has(wood,3)", "has(stone,4)"], sword, False),
+        T(6, ["has(wood,3)", "has(stone,4)", "near(tree)"], sword, False),
+        T(7, ["has(wood,1)", "has(coal,4)", "has(stone,1)"], sword, False),
+        T(8, ["has(wood,1)", "has(coal,5)", "has(stone,1)"], sword, False),
+    ]
+    _assert_lighter(seen, sword, "r_make_wood_sword_no_near_furnace", "r_make_wood_sword_lacks_wood_pickaxe_1_lacks_wood_sword_1")
+
+
+def test_the_time_of_day_weighs_more_as_a_cause_than_a_station_missing():
+    # w606: the one failure left to explain fell in the day, as did nearly every state
+    sword = "make(wood_sword)"
+    day = ["has(wood,3)", "near(table)"]
+    seen = [
+        T(1, ["has(stone,4)", "facing(grass)"], "place(furnace)", True, ["facing(furnace)"]),
+        T(2, day, sword, False),
+        T(3, day + ["near(tree)"], sword, False),
+        T(4, day + ["near(sand)"], sword, False),
+        T(5, day + ["night"], sword, False),
+        T(6, day + ["near(furnace)", "night"], sword, True, ["has(wood,2)", "near(table)", "near(furnace)", "night", "has(wood_sword,1)"]),
+    ]
+    _assert_lighter(seen, sword, "r_make_wood_sword_no_near_furnace", "r_make_wood_sword_no_night")

@@ -195,7 +195,9 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     it reads what is faced for an action no success of which changed it (a make takes nothing from
     the cell in front: of "fails facing diamond" and "fails with no furnace near", the second); plus
     one when an action that gives a tool is said to need another tool (tools are made of materials
-    at stations: a stone sword made before every stone pickaxe is held there by chance). A conjunction of
+    at stations: a stone sword made before every stone pickaxe is held there by chance); plus one when
+    it reads the time of day (of "fails in daylight" and "fails with no furnace near", where every
+    failure fell in the day, the second). A conjunction of
     ``suspects`` (see :func:`_specific_where_ambiguous`) names one cause the data cannot single out
     and weighs as one literal."""
     entailed = all(lit.family == "lacks" and consumed.get(lit.subject) == lit.k for lit in literals)
@@ -212,9 +214,10 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
         and any(lit.family in ("holds", "absent") and lit.subject.startswith("facing(") for lit in literals)
     )
     tool_for_tool = action_name in roles.makers and any(lit.family == "lacks" and lit.subject in roles.tools for lit in literals)
+    timed = any(lit.family in ("holds", "absent") and lit.subject == "night" for lit in literals)
     return (
         3 * (1 if suspects and literals else len(literals)) + (0 if literals and entailed else 1)
-        + unused_resource + raw + reads_weak + vital + excess + unfaced + crowded + unplaced + blind + tool_for_tool
+        + unused_resource + raw + reads_weak + vital + excess + unfaced + crowded + unplaced + blind + tool_for_tool + timed
     )
 
 
@@ -334,6 +337,9 @@ def failure_candidates(
             found = _missing_tools(views, [idx[p] for p in fail_pos], fail_mask, roles, bias)
             if not found and len(fail_pos) >= bias.min_unexplained:
                 found.append(((), fail_mask, False))
+                found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker))
+            elif found and maker:
+                # a make never seen to succeed: a station missing nearby is as likely as a tool
                 found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker))
         else:
             found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker))
