@@ -333,15 +333,15 @@ def failure_candidates(
         consumed = _consumed(views, transitions, idx)
         name = action.split("(")[0]
         maker = name in roles.makers
+        enumerate_bodies = True
         if ok_mask == 0:
             found = _missing_tools(views, [idx[p] for p in fail_pos], fail_mask, roles, bias)
             if not found and len(fail_pos) >= bias.min_unexplained:
                 found.append(((), fail_mask, False))
-                found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker))
-            elif found and maker:
+            else:
                 # a make never seen to succeed: a station missing nearby is as likely as a tool
-                found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker))
-        else:
+                enumerate_bodies = bool(found) and maker
+        if enumerate_bodies:
             found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker))
         weighed = [(literals, pos, _weight(literals, consumed, roles, suspects, bias.weak_fluent_names, name)) for literals, pos, suspects in found]
         weighed.sort(key=lambda f: (-f[1].bit_count(), f[2], [lit.sort_key for lit in f[0]]))
