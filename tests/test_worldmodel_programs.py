@@ -45,11 +45,17 @@ effect(r_table_near,T,becomes(near(table))) :- occurs(T,place(table)), not faile
 effect(r_sleep,T,becomes(sleeping)) :- occurs(T,sleep), not failed(T).
 effect(r_wake,T,stops(sleeping)) :- occurs(T,noop), not failed(T).
 may(r_sapling,T,gained(sapling,1)) :- occurs(T,collect(grass)), not failed(T).
+% mines/2: what an action mines
+mines(T,M) :- occurs(T,collect(M)).
+mines(T,M) :- occurs(T,do), holds(T,facing(M)).
+% r_coal_pickaxe: coal needs a wood pickaxe
+fails(r_coal_pickaxe,T) :- mines(T,coal), count(T,wood_pickaxe,N), N < 1.
 """
 
 ACTIONS = ["place(table)", "collect(tree)", "collect(grass)", "make(wood_pickaxe)", "drink(water)", "drink(lava)",
-           "eat(apple)", "eat(cow)", "go_to(tree)", "go_to(lava)", "sleep", "noop"]
-FLAGS = ["sleeping", "night", "near(table)", "facing(grass)", "on(sand)", "sees(cow)", "sees(zombie)", "known(cow)"]
+           "eat(apple)", "eat(cow)", "go_to(tree)", "go_to(lava)", "sleep", "noop",
+           "collect(coal)", "do"]
+FLAGS = ["sleeping", "night", "near(table)", "facing(grass)", "on(sand)", "sees(cow)", "sees(zombie)", "known(cow)", "facing(coal)"]
 
 
 @pytest.fixture(scope="module")
@@ -125,6 +131,20 @@ def test_each_action_is_grounded_once_and_only_the_rules_that_can_fire_on_it(rul
     assert model.groundings == 2
     assert model.predict(["known(cow)", "facing(grass)"], "go_to(tree)") == ("facing(tree)", "known(cow)")
     assert model.groundings == 3
+
+
+def test_an_atom_the_action_binds_keeps_out_the_rules_that_need_another(rules):
+    model = WorldModel([rules])
+    assert model.check([], "collect(tree)").ok
+    program = model._programs["collect(tree)"]
+    # mines(T,M) :- occurs(T,collect(M)) defines mines(_,tree) only: r_coal_pickaxe cannot fire,
+    # so what it reads (the wood pickaxe's counts) stays out of the program's externals
+    assert not any(f.startswith("has(wood_pickaxe,") for f in program.position)
+    assert model.check([], "collect(coal)").rules == ("r_coal_pickaxe",)
+    assert model.check(["has(wood_pickaxe,1)"], "collect(coal)").ok
+    # on do, mines' second statement leaves the material unbound: the rule is in
+    assert model.check(["facing(coal)"], "do").rules == ("r_coal_pickaxe",)
+    assert model.check(["facing(grass)"], "do").ok
 
 
 def test_a_repeated_pair_is_answered_from_the_cache(rules):

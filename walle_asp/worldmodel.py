@@ -221,36 +221,109 @@ def _may_match(pattern: tuple, term: tuple) -> bool:
     return True
 
 
+def _bindable(term: A.AST) -> tuple:
+    """A term of a rule body as plain data that keeps its variables: like :func:`_pattern`, with
+    ("var", name) for a named variable (``_`` is anything)."""
+    if term.ast_type == A.ASTType.Variable:
+        return ("var", term.name) if term.name != "_" else _ANY
+    if term.ast_type == A.ASTType.Function and not term.external:
+        return ("fun", term.name, tuple(_bindable(t) for t in term.arguments))
+    return _pattern(term)
+
+
+def _bind(pattern: tuple, term: tuple, env: dict[str, tuple]) -> bool:
+    """Match ``pattern`` (from :func:`_bindable`) with the ground ``term``, binding its variables in
+    ``env``; False when they cannot match."""
+    kind = pattern[0]
+    if kind == "var":
+        bound = env.setdefault(pattern[1], term)
+        return bound == term
+    if kind == "sym":
+        return pattern[1] == term
+    if kind == "fun":
+        _, name, args = pattern
+        if term[0] != "f" or term[1] != name or len(term[2]) != len(args):
+            return False
+        return all(_bind(p, t, env) for p, t in zip(args, term[2]))
+    return True
+
+
+def _substitute(pattern: tuple, env: dict[str, tuple]) -> tuple:
+    """``pattern`` with its bound variables replaced by their values and the others by anything."""
+    kind = pattern[0]
+    if kind == "var":
+        return ("sym", env[pattern[1]]) if pattern[1] in env else _ANY
+    if kind == "fun":
+        return ("fun", pattern[1], tuple(_substitute(p, env) for p in pattern[2]))
+    return pattern
+
+
+def _lifted(pattern: tuple) -> tuple:
+    """A ground function term as ("fun", name, args) so that it compares with partial ones."""
+    if pattern[0] == "sym" and pattern[1][0] == "f":
+        _, name, args = pattern[1]
+        return ("fun", name, tuple(("sym", a) for a in args))
+    return pattern
+
+
+def _unifiable(a: tuple, b: tuple) -> bool:
+    """False only when the patterns (variables substituted, :func:`_substitute`) cannot denote the
+    same ground term."""
+    if a[0] not in ("sym", "fun") or b[0] not in ("sym", "fun"):
+        return True
+    if a[0] == "sym" and b[0] == "sym":
+        return a[1] == b[1]
+    a, b = _lifted(a), _lifted(b)
+    if a[0] != "fun" or b[0] != "fun" or a[1] != b[1] or len(a[2]) != len(b[2]):
+        return False
+    return all(_unifiable(x, y) for x, y in zip(a[2], b[2]))
+
+
 @dataclass(frozen=True)
-class _Guard:
-    """What a statement's positive body needs: an action matching each of ``actions`` (its
-    ``occurs/2`` literals) and an atom of each predicate in ``needs``."""
+class _Statement:
+    """What a statement's positive body needs (an action matching each of ``actions``, its
+    ``occurs/2`` literals, and an atom matching each of ``needs``, (signature, pattern) pairs), the
+    atom it defines (``head``, a pattern, or None) and what of the state it reads or changes."""
 
     actions: tuple[tuple, ...]
-    needs: frozenset[tuple[str, int]]
+    needs: tuple[tuple[tuple[str, int], tuple], ...]
+    head: tuple[tuple[str, int], tuple] | None
+    reads: "_Reads"
+
+    def fires(self, action: tuple, defined: set[tuple[str, int]], possible: dict[tuple[str, int], list[tuple]]):
+        """The atom it may define (signature, pattern) on ``action`` when of the atoms the rules
+        define (predicates ``defined``) only those matching ``possible`` can hold; or None when
+        it cannot fire (``False``) or fires defining nothing (``True``)."""
+        env: dict[str, tuple] = {}
+        if not all(_bind(p, action, env) for p in self.actions):
+            return False
+        for signature, pattern in self.needs:
+            if signature in defined:
+                wanted = _substitute(pattern, env)
+                if not any(_unifiable(wanted, h) for h in possible.get(signature, ())):
+                    return False
+        if self.head is None:
+            return True
+        return self.head[0], _substitute(self.head[1], env)
 
 
-def _guards(clause: str) -> tuple[_Guard, ...]:
-    """The guard of each statement of ``clause``."""
-    out: list[_Guard] = []
-
-    def visit(stm: A.AST) -> None:
-        if stm.ast_type != A.ASTType.Rule:
-            return
-        actions, needs = [], set()
-        for lit in stm.body:
-            if lit.ast_type == A.ASTType.Literal and lit.sign == A.Sign.NoSign and lit.atom.ast_type == A.ASTType.SymbolicAtom:
-                sym = lit.atom.symbol
-                if sym.ast_type != A.ASTType.Function:
-                    continue
-                if sym.name == "occurs" and len(sym.arguments) == 2:
-                    actions.append(_pattern(sym.arguments[1]))
-                else:
-                    needs.add((sym.name, len(sym.arguments)))
-        out.append(_Guard(tuple(actions), frozenset(needs)))
-
-    parse_ast(Source("<rule>", clause), visit)
-    return tuple(out)
+def _statement(stm: A.AST) -> _Statement:
+    actions, needs = [], []
+    for lit in stm.body:
+        if lit.ast_type == A.ASTType.Literal and lit.sign == A.Sign.NoSign and lit.atom.ast_type == A.ASTType.SymbolicAtom:
+            sym = lit.atom.symbol
+            if sym.ast_type != A.ASTType.Function:
+                continue
+            if sym.name == "occurs" and len(sym.arguments) == 2:
+                actions.append(_bindable(sym.arguments[1]))
+            else:
+                needs.append(((sym.name, len(sym.arguments)), _bindable(sym)))
+    head = None
+    if stm.head.ast_type == A.ASTType.Literal and stm.head.atom.ast_type == A.ASTType.SymbolicAtom:
+        sym = stm.head.atom.symbol
+        if sym.ast_type == A.ASTType.Function:
+            head = ((sym.name, len(sym.arguments)), _bindable(sym))
+    return _Statement(tuple(actions), tuple(needs), head, _statement_reads(stm))
 
 
 _SILENT = {("occurs", 2), ("situation", 1), ("item", 1), ("failed", 1), ("fails", 2), ("why", 3)}
@@ -311,70 +384,69 @@ class _Sight:
         return name in self.kinds
 
 
-def _reads(text: str) -> _Reads:
-    """What the statements of ``text`` read or change of the state."""
+def _statement_reads(stm: A.AST) -> _Reads:
+    """What one statement reads or changes of the state."""
     fluents: list[tuple] = []
     items: list[tuple] = []
     heads: set[tuple[str, int]] = set()
     others: set[tuple[str, int]] = set()
     everything = False
-
-    def visit(stm: A.AST) -> None:
-        nonlocal everything
-        if stm.ast_type == A.ASTType.Rule and stm.head.ast_type == A.ASTType.Literal and stm.head.atom.ast_type == A.ASTType.SymbolicAtom:
-            head = stm.head.atom.symbol
-            if head.ast_type == A.ASTType.Function:
-                heads.add((head.name, len(head.arguments)))
-        for node in walk(stm):
-            if node.ast_type != A.ASTType.SymbolicAtom:
-                continue
-            sym = node.symbol
-            if sym.ast_type != A.ASTType.Function:
+    if stm.ast_type == A.ASTType.Rule and stm.head.ast_type == A.ASTType.Literal and stm.head.atom.ast_type == A.ASTType.SymbolicAtom:
+        head = stm.head.atom.symbol
+        if head.ast_type == A.ASTType.Function:
+            heads.add((head.name, len(head.arguments)))
+    for node in walk(stm):
+        if node.ast_type != A.ASTType.SymbolicAtom:
+            continue
+        sym = node.symbol
+        if sym.ast_type != A.ASTType.Function:
+            everything = True
+            continue
+        sig = (sym.name, len(sym.arguments))
+        if sig == ("holds", 2):
+            fluents.append(_pattern(sym.arguments[1]))
+        elif sig == ("count", 3):
+            items.append(_pattern(sym.arguments[1]))
+        elif sig in (("effect", 3), ("may", 3)):
+            effect = _pattern(sym.arguments[2])
+            if effect[0] == "fun" and effect[1] in ("becomes", "stops") and len(effect[2]) == 1:
+                fluents.append(effect[2][0])
+            elif effect[0] == "fun" and effect[1] in ("gained", "lost") and len(effect[2]) == 2:
+                items.append(effect[2][0])
+            else:
                 everything = True
-                continue
-            sig = (sym.name, len(sym.arguments))
-            if sig == ("holds", 2):
-                fluents.append(_pattern(sym.arguments[1]))
-            elif sig == ("count", 3):
-                items.append(_pattern(sym.arguments[1]))
-            elif sig in (("effect", 3), ("may", 3)):
-                effect = _pattern(sym.arguments[2])
-                if effect[0] == "fun" and effect[1] in ("becomes", "stops") and len(effect[2]) == 1:
-                    fluents.append(effect[2][0])
-                elif effect[0] == "fun" and effect[1] in ("gained", "lost") and len(effect[2]) == 2:
-                    items.append(effect[2][0])
-                else:
-                    everything = True
-            elif sig not in _SILENT:
-                others.add(sig)
-
-    parse_ast(Source("<rule>", text), visit)
+        elif sig not in _SILENT:
+            others.add(sig)
     return _Reads(tuple(fluents), tuple(items), everything, frozenset(heads), frozenset(others - heads))
+
+
+def _reads(text: str) -> _Reads:
+    """What the statements of ``text`` read or change of the state."""
+    out = _Reads()
+    parts: list[_Reads] = []
+    parse_ast(Source("<rule>", text), lambda stm: parts.append(_statement_reads(stm)))
+    for part in parts:
+        out |= part
+    return _Reads(out.fluents, out.items, out.everything, out.heads, out.others - out.heads)
 
 
 @dataclass(frozen=True)
 class _RuleText:
-    """A rule's clauses and explanation, whether an action's program needs them (a statement whose
-    positive ``occurs`` literals cannot match the action, or that needs a predicate no statement
-    that may fire defines, never fires in its program) and what of the state they read or change."""
+    """A rule's clauses and explanation, its statements (:class:`_Statement`: which may fire in an
+    action's program and what they read) and what the whole rule reads or changes."""
 
     clause: str
     why: str
-    guards: tuple[_Guard, ...]
+    statements: tuple[_Statement, ...]
     reads: _Reads
-
-    def may_fire(self, action: tuple, defined: set[tuple[str, int]], possible: set[tuple[str, int]]) -> bool:
-        """Whether some statement may fire on ``action`` (plain data, :func:`_plain`) when of the
-        predicates the rules define (``defined``) only those in ``possible`` can hold."""
-        return not self.guards or any(
-            all(_may_match(p, action) for p in g.actions) and (g.needs & defined) <= possible for g in self.guards
-        )
 
 
 @lru_cache(maxsize=65536)
 def _rule_text(rule: Rule) -> _RuleText:
     why = _explanation(rule)
-    return _RuleText(rule.clause, why, _guards(rule.clause), _reads(rule.clause + "\n" + why))
+    statements: list[_Statement] = []
+    parse_ast(Source(rule.id, rule.clause), lambda stm: statements.append(_statement(stm)) if stm.ast_type == A.ASTType.Rule else None)
+    return _RuleText(rule.clause, why, tuple(statements), _reads(rule.clause + "\n" + why))
 
 
 def _requirement(rule: str, x: clingo.Symbol) -> Requirement | None:
@@ -560,19 +632,34 @@ class WorldModel:
         lines.append("#external init(F) : fluent(F). [free]")
         return "\n".join(lines) + "\n"
 
-    def _may_fire(self, action: tuple) -> list[_RuleText]:
-        """The rules that may fire on ``action``: a least fixpoint over the predicates they define."""
-        possible: set[tuple[str, int]] = set()
-        chosen: set[int] = set()
+    def _may_fire(self, action: tuple) -> tuple[list[_RuleText], _Reads]:
+        """The rules with a statement that may fire on ``action``, and what those statements read:
+        a least fixpoint over the atoms they define, as patterns (``mines(T,M) :- occurs(T,drink(M))``
+        on ``drink(water)`` defines ``mines(_,water)`` only, so a statement needing ``mines(T,coal)``
+        cannot fire). A rule without statements is always in, with all it reads."""
+        possible: dict[tuple[str, int], list[tuple]] = {}
+        fired: set[tuple[int, int]] = set()
+        chosen = {i for i, r in enumerate(self._rule_texts) if not r.statements}
+        reads = _Reads()
+        for i in chosen:
+            reads |= self._rule_texts[i].reads
         grew = True
         while grew:
             grew = False
             for i, r in enumerate(self._rule_texts):
-                if i not in chosen and r.may_fire(action, self._defined, possible):
+                for j, stm in enumerate(r.statements):
+                    if (i, j) in fired:
+                        continue
+                    defines = stm.fires(action, self._defined, possible)
+                    if defines is False:
+                        continue
+                    fired.add((i, j))
                     chosen.add(i)
-                    possible |= r.reads.heads
+                    reads |= stm.reads
+                    if defines is not True:
+                        possible.setdefault(defines[0], []).append(defines[1])
                     grew = True
-        return [r for i, r in enumerate(self._rule_texts) if i in chosen]
+        return [r for i, r in enumerate(self._rule_texts) if i in chosen], reads
 
     def _program(self, action: str, state: tuple[str, ...]) -> _Program:
         g = self._programs.get(action)
@@ -580,10 +667,7 @@ class WorldModel:
             if g.fluents.issuperset(state) or not any(f not in g.fluents and g.sight.sees(self._term(f)) for f in state):
                 self._programs.move_to_end(action)
                 return g
-        rules = self._may_fire(self._term(action))
-        reads = _Reads()
-        for r in rules:
-            reads |= r.reads
+        rules, reads = self._may_fire(self._term(action))
         sight = _Sight(reads, self.functional, self._defined)
         seen = [f for f in self.fluents if sight.sees(self._term(f))]
         session = Session(["-c", "horizon=1", "-c", f"max_count={self.max_count}", "-c", "show_states=0"])
