@@ -94,6 +94,7 @@ def test_auxiliary_defined_in_another_loaded_file(write):
         ("{ fails(r_a, T) } :- occurs(T, x).\n", "unsupported head"),
         ("holds(T, near(table)) :- occurs(T, x).\n", "must not define holds/2"),
         ("count(T, wood, 3) :- occurs(T, x).\n", "must not define count/3"),
+        ("sit_holds(T, 1) :- occurs(T, x).\n", "must not define sit_holds/2"),
         ("fails(R, T) :- occurs(T, x), R = r_a.\n", "the rule id 'R' in fails/2 must be a constant"),
         ("fails(r_A, T) :- occurs(T, x).\n", "the rule id 'r_A'"),
         ("fails(r_a, T) :- occurs(T, x).\neffect(r_a, T, lost(wood, 1)) :- occurs(T, x), not failed(T).\n", "names a fail rule on line 1 and a effect rule here"),

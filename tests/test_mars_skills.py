@@ -178,6 +178,27 @@ def test_beliefs_are_the_callers():
     assert common.plan("lava") is None
 
 
+def test_the_scene_searches_again_when_its_memory_or_the_beliefs_change():
+    env = fresh("default")
+    stage(env, ground="grass", radius=5)
+    put(env, (1, 0), "water")
+    put(env, (2, 0), "tree")
+    scene = Scene()
+    scene.observe(env)
+    around = scene.plan("tree")
+    assert len(around.moves) == 4 and scene.plan("tree") is around, "the same scene: the search is kept"
+    scene.beliefs.walkable.add("water")
+    assert scene.plan("tree").moves == ("right",), "beliefs changed: searched again"
+    with pytest.raises(ValueError):
+        scene.distances()[0, 0] = 5  # kept results are read-only
+    scene.note_move("right", scene.pos, moved=False, material="water", occupied=False)
+    assert len(scene.plan("tree").moves) == 4, "the water refused a move: searched again"
+    put(env, (1, 0), "grass")
+    scene.observe(env)
+    assert scene.plan("tree").moves == ("right",), "the water is gone"
+    assert "tree" in scene.reachable() and scene.reachable() is not scene.reachable()
+
+
 def _water_below(cautious: bool):
     """terrain_survival_task: water can be walked into, and kills. It lies just below the player."""
     env = fresh("terrain_survival_task")

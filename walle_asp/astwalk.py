@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import clingo
 import clingo.ast as A
 
 COMPARISONS = {
@@ -45,3 +46,39 @@ def has_variable(node: A.AST) -> bool:
 def ground_text(term: A.AST) -> str | None:
     """The term's text when it has no variable."""
     return None if has_variable(term) else str(term)
+
+
+ANY = ("any",)
+"""The pattern of a term that anything may match (see :func:`term_pattern`)."""
+
+
+def plain_term(sym: clingo.Symbol) -> tuple:
+    """A ground term as plain data, to match patterns against without calling into clingo."""
+    if sym.type == clingo.SymbolType.Function:
+        return ("f", sym.name, tuple(plain_term(a) for a in sym.arguments))
+    if sym.type == clingo.SymbolType.Number:
+        return ("n", sym.number)
+    return ("x", str(sym))
+
+
+def term_pattern(term: A.AST) -> tuple:
+    """A term of a rule body as plain data: ("sym", ground term), ("fun", name, args) or ANY
+    (a variable, arithmetic, a pool, an external function: anything may match it)."""
+    if term.ast_type == A.ASTType.SymbolicTerm:
+        return ("sym", plain_term(term.symbol))
+    if term.ast_type == A.ASTType.Function and not term.external:
+        return ("fun", term.name, tuple(term_pattern(t) for t in term.arguments))
+    return ANY
+
+
+def may_match(pattern: tuple, term: tuple) -> bool:
+    """False only when ``pattern`` cannot unify with the ground ``term`` (both plain data)."""
+    kind = pattern[0]
+    if kind == "sym":
+        return pattern[1] == term
+    if kind == "fun":
+        _, name, args = pattern
+        if term[0] != "f" or term[1] != name or len(term[2]) != len(args):
+            return False
+        return all(may_match(p, t) for p, t in zip(args, term[2]))
+    return True

@@ -43,6 +43,7 @@ from .errors import (
 )
 from .records import AUX_ID_PATTERN, RULE_ID_PATTERN, Provenance, Rule, RuleFileHeader, RuleSet, atomic_write_text
 from .resources import encoding, encodings_dir
+from .situations import FACT_PREDICATES
 from .solver import Session, Source, parse_ast
 
 RULE_HEADS = {("fails", 2): "fail", ("effect", 3): "effect", ("may", 3): "may"}
@@ -203,7 +204,8 @@ class ParsedFile:
 
 @lru_cache(maxsize=1)
 def encoding_predicates() -> frozenset[tuple[str, int]]:
-    """Every predicate an encoding defines or reads: a rule file must not define these."""
+    """Every predicate an encoding defines or reads, and those of the situation facts
+    (:data:`walle_asp.situations.FACT_PREDICATES`): a rule file must not define these."""
     found: set[tuple[str, int]] = set()
     for path in sorted(encodings_dir().glob("*.lp")):
         def visit(stm: A.AST) -> None:
@@ -214,7 +216,7 @@ def encoding_predicates() -> frozenset[tuple[str, int]]:
                 found.add((stm.name, stm.arity))
         parse_ast(Source.from_file(path), visit)
     found -= set(RULE_HEADS)
-    return frozenset(found | BODY_VOCABULARY | EFFECT_ONLY | set(OBSERVED))
+    return frozenset(found | BODY_VOCABULARY | EFFECT_ONLY | set(OBSERVED) | FACT_PREDICATES)
 
 
 def parse_rules(source: Source) -> ParsedFile:

@@ -30,7 +30,7 @@ from functools import lru_cache
 import clingo
 import clingo.ast as A
 
-from .astwalk import COMPARISONS, FLIPPED, atoms, walk
+from .astwalk import COMPARISONS, FLIPPED, atoms, may_match, plain_term, term_pattern, walk
 from .records import Rule, RuleSet, Transition
 from .solver import Source, parse_ast
 
@@ -48,27 +48,13 @@ def _int(term: A.AST) -> int | None:
     return None
 
 
-def matches(pattern: A.AST, symbol: clingo.Symbol) -> bool:
-    """Could ``pattern`` (a term of a rule body) unify with the ground ``symbol``? Conservative: yes
-    when unsure."""
-    kind = pattern.ast_type
-    if kind == A.ASTType.Variable:
-        return True
-    if kind == A.ASTType.SymbolicTerm:
-        return pattern.symbol == symbol
-    if kind == A.ASTType.Function:
-        if pattern.external or symbol.type != clingo.SymbolType.Function:
-            return pattern.external
-        if pattern.name != symbol.name or len(pattern.arguments) != len(symbol.arguments):
-            return False
-        return all(matches(p, s) for p, s in zip(pattern.arguments, symbol.arguments))
-    return True
-
-
 @dataclass
 class _ClauseView:
-    occurs: list[A.AST] = field(default_factory=list)
-    holds: list[A.AST] = field(default_factory=list)
+    """What one statement can see: the patterns (:func:`~walle_asp.astwalk.term_pattern`) of its
+    positive ``occurs`` literals' actions and of its ``holds`` literals' fluents, the items it counts."""
+
+    occurs: list[tuple] = field(default_factory=list)
+    holds: list[tuple] = field(default_factory=list)
     counted: set[str] = field(default_factory=set)
     counts_all: bool = False
     reads_after: bool = False
@@ -147,11 +133,12 @@ def _rule_analysis(kind: str, clause: str) -> tuple[tuple[_ClauseView, ...], fro
         view = _ClauseView(reads_after=kind in ("effect", "may"), aux=kind == "aux")
         for lit in stm.body:
             if lit.ast_type == A.ASTType.Literal and lit.sign == A.Sign.NoSign:
-                view.occurs.extend(a.arguments[1] for a in atoms(lit, "occurs", 2))
+                view.occurs.extend(term_pattern(a.arguments[1]) for a in atoms(lit, "occurs", 2))
         if kind == "aux":
             view.occurs = []
-        view.holds = [a.arguments[1] for a in atoms(stm, "holds", 2)]
-        for pattern in view.holds:
+        holds = [a.arguments[1] for a in atoms(stm, "holds", 2)]
+        view.holds = [term_pattern(p) for p in holds]
+        for pattern in holds:
             if pattern.ast_type == A.ASTType.Function and pattern.name == "has":
                 first = pattern.arguments[0] if pattern.arguments else None
                 if first is not None and first.ast_type == A.ASTType.SymbolicTerm:
@@ -235,39 +222,59 @@ class Situations:
     classes: list[SituationClass]
 
     def facts(self) -> str:
-        """The classes as facts. Fluents and actions are numbered once (``fluent_code/2``,
-        ``action_code/2``) and each class lists numbers (``v/2``, ``o/2``): clingo reads them about
-        twice as fast as the terms spelt out, and two rules turn them back into ``holds/2`` and
-        ``occurs/2``."""
+        """The classes as facts. Fluents, actions and scopes are numbered once (``fluent_code/2``,
+        ``action_code/2``, ``scope_rule/2``) and each class lists numbers (``sit_holds/2``,
+        ``sit_after/2``, ``sit_occurs/2``, ``sit_scope/2``): clingo reads them about twice as fast as the terms spelt out,
+        and a scope's rules are written once rather than once per class. Rules turn them back
+        into ``holds/2``, ``after/2``, ``occurs/2`` and ``own/2``."""
         fluents: dict[str, int] = {}
         actions: dict[str, int] = {}
+        scopes: dict[int, int] = {}
         lines: list[str] = []
+
+        def fluent(f: str) -> int:
+            k = fluents.get(f)
+            if k is None:
+                k = fluents[f] = len(fluents)
+            return k
+
         for c in self.classes:
             code = actions.setdefault(c.action, len(actions))
-            lines.append(f"o({c.id},{code}).")
-            for f in c.facts:
-                k = fluents.get(f)
-                if k is None:
-                    k = fluents[f] = len(fluents)
-                lines.append(f"v({c.id},{k}).")
-            lines.extend(f"after({c.id},{f})." for f in c.after)
-            lines.extend(f"own({r},{c.id})." for r in c.scope.rules)
+            lines.append(f"sit_occurs({c.id},{code}).")
+            lines.extend(f"sit_holds({c.id},{fluent(f)})." for f in c.facts)
+            lines.extend(f"sit_after({c.id},{fluent(f)})." for f in c.after)
+            scope = scopes.get(id(c.scope))
+            if scope is None:
+                scope = scopes[id(c.scope)] = len(scopes)
+                lines.extend(f"scope_rule({scope},{r})." for r in c.scope.rules)
+            lines.append(f"sit_scope({c.id},{scope}).")
             if c.members_ok:
                 lines.append(f"n({c.id},ok,{len(c.members_ok)}).")
             if c.members_fail:
                 lines.append(f"n({c.id},fail,{len(c.members_fail)}).")
         lines.extend(f"fluent_code({k},{f})." for f, k in fluents.items())
         lines.extend(f"action_code({k},{a})." for a, k in actions.items())
-        lines.append("holds(C,F) :- v(C,K), fluent_code(K,F).")
-        lines.append("occurs(C,A) :- o(C,K), action_code(K,A).")
+        lines.extend(_DECODE)
         return "\n".join(lines) + "\n"
 
 
-def _parse(text: str, cache: dict) -> clingo.Symbol:
-    symbol = cache.get(text)
-    if symbol is None:
-        symbol = cache[text] = clingo.parse_term(text)
-    return symbol
+_DECODE = (
+    "holds(C,F) :- sit_holds(C,K), fluent_code(K,F).",
+    "after(C,F) :- sit_after(C,K), fluent_code(K,F).",
+    "occurs(C,A) :- sit_occurs(C,K), action_code(K,A).",
+    "own(R,C) :- sit_scope(C,S), scope_rule(S,R).",
+)
+FACT_PREDICATES = frozenset({("sit_holds", 2), ("sit_after", 2), ("sit_occurs", 2), ("sit_scope", 2), ("scope_rule", 2),
+                             ("fluent_code", 2), ("action_code", 2)})
+"""The predicates of :meth:`Situations.facts` (beside the encodings' own): no rule file may define them."""
+
+
+def _parse(text: str, cache: dict) -> tuple:
+    """A fact or action as plain data (:func:`~walle_asp.astwalk.plain_term`)."""
+    term = cache.get(text)
+    if term is None:
+        term = cache[text] = plain_term(clingo.parse_term(text))
+    return term
 
 
 def group(rulesets: Sequence[RuleSet], transitions: Sequence[Transition]) -> Situations:
@@ -285,7 +292,7 @@ def group(rulesets: Sequence[RuleSet], transitions: Sequence[Transition]) -> Sit
 
 
 def _group(rulesets: Sequence[RuleSet], transitions: Sequence[Transition]) -> Situations:
-    symbols: dict[str, clingo.Symbol] = {}
+    symbols: dict[str, tuple] = {}
     classes: list[SituationClass] = []
     by_action: dict[str, _ActionIndex] = {}
     for t in transitions:
@@ -314,8 +321,8 @@ def _group_scope(scope: Scope, by_action: dict[str, _ActionIndex], symbols: dict
     classes: dict[tuple, SituationClass] = {}
 
     def action_view(action: str) -> tuple | None:
-        sym = _parse(action, symbols)
-        applicable = [c for c in view.clauses if not c.occurs or any(matches(p, sym) for p in c.occurs)]
+        term = _parse(action, symbols)
+        applicable = [c for c in view.clauses if not c.occurs or any(may_match(p, term) for p in c.occurs)]
         if not any(not c.aux for c in applicable):
             return None
         holds = [p for c in applicable for p in c.holds]
@@ -325,19 +332,20 @@ def _group_scope(scope: Scope, by_action: dict[str, _ActionIndex], symbols: dict
 
     def projected(fact: str, av: tuple) -> str | None:
         holds, counted, counts_all = av
-        sym = _parse(fact, symbols)
-        if any(matches(p, sym) for p in holds):
+        term = _parse(fact, symbols)
+        if any(may_match(p, term) for p in holds):
             return fact
-        if sym.type == clingo.SymbolType.Function and sym.name == "has" and len(sym.arguments) == 2:
-            item = str(sym.arguments[0])
+        if term[0] == "f" and term[1] == "has" and len(term[2]) == 2:
+            first = term[2][0]
+            item = first[1] if first[0] == "f" and not first[2] else str(clingo.parse_term(fact).arguments[0])
             if counts_all or view.all_exact or item in view.exact_items:
                 return fact if (counts_all or item in counted or view.all_exact) else None
             if item in counted:
                 cuts = view.thresholds.get(item, [])
-                n = sym.arguments[1].number if sym.arguments[1].type == clingo.SymbolType.Number else None
-                if n is None:
+                amount = term[2][1]
+                if amount[0] != "n":
                     return fact
-                i = bisect_right(cuts, n)
+                i = bisect_right(cuts, amount[1])
                 rep = cuts[i - 1] if i else 0
                 return f"has({item},{rep})" if rep > 0 else None
         return None

@@ -31,7 +31,7 @@ from functools import lru_cache
 import clingo
 import clingo.ast as A
 
-from .astwalk import COMPARISONS, FLIPPED, has_variable, walk
+from .astwalk import ANY, COMPARISONS, FLIPPED, has_variable, may_match, plain_term, term_pattern, walk
 from .facts import asp_string
 from .records import Rule, RuleSet
 from .resources import encoding
@@ -185,50 +185,17 @@ def _explanation(rule: Rule) -> str:
     return "".join(line + "\n" for line in out)
 
 
-_ANY = ("any",)
 _CONSTANT = re.compile(r"[a-z_][A-Za-z0-9_']*")
 
 
-def _plain(sym: clingo.Symbol) -> tuple:
-    """A ground term as plain data, to match patterns against without calling into clingo."""
-    if sym.type == clingo.SymbolType.Function:
-        return ("f", sym.name, tuple(_plain(a) for a in sym.arguments))
-    if sym.type == clingo.SymbolType.Number:
-        return ("n", sym.number)
-    return ("x", str(sym))
-
-
-def _pattern(term: A.AST) -> tuple:
-    """A term of a rule body as plain data: ("sym", ground term), ("fun", name, args) or _ANY
-    (a variable, arithmetic, a pool: anything may match it)."""
-    if term.ast_type == A.ASTType.SymbolicTerm:
-        return ("sym", _plain(term.symbol))
-    if term.ast_type == A.ASTType.Function and not term.external:
-        return ("fun", term.name, tuple(_pattern(t) for t in term.arguments))
-    return _ANY
-
-
-def _may_match(pattern: tuple, term: tuple) -> bool:
-    """False only when ``pattern`` cannot unify with the ground ``term`` (both plain data)."""
-    kind = pattern[0]
-    if kind == "sym":
-        return pattern[1] == term
-    if kind == "fun":
-        _, name, args = pattern
-        if term[0] != "f" or term[1] != name or len(term[2]) != len(args):
-            return False
-        return all(_may_match(p, t) for p, t in zip(args, term[2]))
-    return True
-
-
 def _bindable(term: A.AST) -> tuple:
-    """A term of a rule body as plain data that keeps its variables: like :func:`_pattern`, with
+    """A term of a rule body as plain data that keeps its variables: like :func:`~walle_asp.astwalk.term_pattern`, with
     ("var", name) for a named variable (``_`` is anything)."""
     if term.ast_type == A.ASTType.Variable:
-        return ("var", term.name) if term.name != "_" else _ANY
+        return ("var", term.name) if term.name != "_" else ANY
     if term.ast_type == A.ASTType.Function and not term.external:
         return ("fun", term.name, tuple(_bindable(t) for t in term.arguments))
-    return _pattern(term)
+    return term_pattern(term)
 
 
 def _bind(pattern: tuple, term: tuple, env: dict[str, tuple]) -> bool:
@@ -252,7 +219,7 @@ def _substitute(pattern: tuple, env: dict[str, tuple]) -> tuple:
     """``pattern`` with its bound variables replaced by their values and the others by anything."""
     kind = pattern[0]
     if kind == "var":
-        return ("sym", env[pattern[1]]) if pattern[1] in env else _ANY
+        return ("sym", env[pattern[1]]) if pattern[1] in env else ANY
     if kind == "fun":
         return ("fun", pattern[1], tuple(_substitute(p, env) for p in pattern[2]))
     return pattern
@@ -362,25 +329,25 @@ class _Sight:
     a fluent of a functional kind when one of its kind may be made (it would be replaced)."""
 
     def __init__(self, reads: _Reads, functional: tuple[str, ...], defined: set[tuple[str, int]]):
-        self.everything = reads.everything or _ANY in reads.fluents or bool(reads.others - defined)
+        self.everything = reads.everything or ANY in reads.fluents or bool(reads.others - defined)
         self.by_signature: dict[tuple[str, int], list[tuple]] = {}
         for pattern in set(reads.fluents):
             signature = _signature(pattern)
             if signature is not None:
                 self.by_signature.setdefault(signature, []).append(pattern)
         self.kinds = {name for name, _ in self.by_signature} & set(functional)
-        self.any_item = _ANY in reads.items
+        self.any_item = ANY in reads.items
         self.items = set(reads.items)
 
     def sees(self, fluent: tuple) -> bool:
-        """``fluent`` as plain data (:func:`_plain`)."""
+        """``fluent`` as plain data (:func:`~walle_asp.astwalk.plain_term`)."""
         if self.everything:
             return True
         _, name, args = fluent
-        if any(_may_match(p, fluent) for p in self.by_signature.get((name, len(args)), ())):
+        if any(may_match(p, fluent) for p in self.by_signature.get((name, len(args)), ())):
             return True
         if name == "has" and len(args) == 2:
-            return self.any_item or any(_may_match(p, args[0]) for p in self.items)
+            return self.any_item or any(may_match(p, args[0]) for p in self.items)
         return name in self.kinds
 
 
@@ -404,11 +371,11 @@ def _statement_reads(stm: A.AST) -> _Reads:
             continue
         sig = (sym.name, len(sym.arguments))
         if sig == ("holds", 2):
-            fluents.append(_pattern(sym.arguments[1]))
+            fluents.append(term_pattern(sym.arguments[1]))
         elif sig == ("count", 3):
-            items.append(_pattern(sym.arguments[1]))
+            items.append(term_pattern(sym.arguments[1]))
         elif sig in (("effect", 3), ("may", 3)):
-            effect = _pattern(sym.arguments[2])
+            effect = term_pattern(sym.arguments[2])
             if effect[0] == "fun" and effect[1] in ("becomes", "stops") and len(effect[2]) == 1:
                 fluents.append(effect[2][0])
             elif effect[0] == "fun" and effect[1] in ("gained", "lost") and len(effect[2]) == 2:
@@ -622,7 +589,7 @@ class WorldModel:
         """A fluent or action as plain data."""
         term = self._plain.get(text)
         if term is None:
-            term = self._plain[text] = _plain(clingo.parse_term(text))
+            term = self._plain[text] = plain_term(clingo.parse_term(text))
         return term
 
     def _universe(self, fluents: Iterable[str]) -> str:

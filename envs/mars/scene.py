@@ -17,6 +17,7 @@ fails at once exactly when ``reachable(X)`` does not hold.
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -31,6 +32,8 @@ MOVE_ORDER = ("left", "right", "up", "down")
 UNTESTED_BUMP = 1000
 """The cost, in moves, a cautious plan adds to facing a cell by a bump its material was never
 seen to refuse: more than any walk on the map, so such a bump is the last resort."""
+MEMO_STATES = 4
+"""Scene states whose search results are kept (a plan through creatures looks at a second one)."""
 CREATURE_KINDS = ("cow", "zombie", "skeleton", "arrow", "plant", "ripe_plant")
 _MAT_INDEX = {m: i + 1 for i, m in enumerate(MATERIALS)}
 
@@ -88,11 +91,34 @@ class Scene:
         self.facing = (0, 1)
         self._mat_ids: dict[str, int] | None = None
         self._names: dict[int, str] = {}
+        self._version = 0
+        self._memos: OrderedDict[tuple, dict[str, object]] = OrderedDict()
+
+    def _memoised(self, name: str, compute):
+        """``compute()``, kept until what the searches read changes: the memory (every
+        :meth:`observe`, :meth:`note_move` and :meth:`reset`), the player's place and facing, the
+        creatures in view and the beliefs. Arrays are handed out read-only."""
+        b = self.beliefs
+        key = (self._version, self.pos, self.facing, tuple(self.visible.items()),
+               frozenset(b.walkable), frozenset(b.avoid), frozenset(b.solid), b.cautious)
+        memo = self._memos.get(key)
+        if memo is None:
+            memo = self._memos[key] = {}
+            while len(self._memos) > MEMO_STATES:
+                self._memos.popitem(last=False)
+        if name not in memo:
+            value = compute()
+            for array in (value if isinstance(value, tuple) else (value,)):
+                if isinstance(array, np.ndarray):
+                    array.flags.writeable = False
+            memo[name] = value
+        return memo[name]
 
     # ------------------------------------------------------------------ memory
 
     def observe(self, env) -> None:
         """Remember what the player sees now (materials and creatures in its 9x7 view)."""
+        self._version += 1
         world = env.engine.world
         player = env.player
         if self._mat_ids is None:
@@ -128,6 +154,7 @@ class Scene:
 
     def note_move(self, direction: str, start: tuple[int, int], moved: bool, material: str | None, occupied: bool) -> None:
         """Learn from a move toward ``start + direction``: mark the cell walked or blocked."""
+        self._version += 1
         dx, dy = DIRECTIONS[direction]
         cell = (start[0] + dx, start[1] + dy)
         if not (0 <= cell[0] < self.area[0] and 0 <= cell[1] < self.area[1]):
@@ -148,6 +175,9 @@ class Scene:
 
     def content(self) -> np.ndarray:
         """Per cell: the name index of what facing it shows (creature if one is remembered there)."""
+        return self._memoised("content", self._content)
+
+    def _content(self) -> np.ndarray:
         out = np.where(self.seen, self.material.astype(np.int16), -1)
         for (x, y), kind in self.objects.items():
             out[x, y] = 100 + CREATURE_KINDS.index(kind)
@@ -167,6 +197,9 @@ class Scene:
 
     def enterable(self) -> np.ndarray:
         """Cells a move is believed to enter: seen, believed walkable (or walked), free, not avoided."""
+        return self._memoised("enterable", self._enterable)
+
+    def _enterable(self) -> np.ndarray:
         walk = np.isin(self.material, self._ids(self.beliefs.walkable))
         avoid = np.isin(self.material, self._ids(self.beliefs.avoid))
         ok = self.seen & ((walk & ~self.blocked) | self.walked) & ~avoid
@@ -176,6 +209,9 @@ class Scene:
 
     def turnable(self) -> np.ndarray:
         """Cells a move toward is believed to be refused: seen and not enterable, not avoided."""
+        return self._memoised("turnable", self._turnable)
+
+    def _turnable(self) -> np.ndarray:
         avoid = np.isin(self.material, self._ids(self.beliefs.avoid))
         occupied = np.zeros(self.area, bool)
         for (x, y) in self.visible:
@@ -186,6 +222,9 @@ class Scene:
 
     def distances(self) -> np.ndarray:
         """Moves from the player's cell to each cell over enterable cells (-1: not reachable)."""
+        return self._memoised("distances", self._distances)
+
+    def _distances(self) -> np.ndarray:
         enter = self.enterable()
         dist = np.full(self.area, -1, np.int32)
         frontier = np.zeros(self.area, bool)
@@ -203,9 +242,13 @@ class Scene:
             dist[frontier] = step
         return dist
 
-    def _facings(self, dist: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    def _facings(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """For each direction d: per cell, the cost of standing there facing d (-1: impossible)
         and whether the cheapest way ends with a bump (a move refused by the cell ahead)."""
+        return self._memoised("facings", self._facing_costs)
+
+    def _facing_costs(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        dist = self.distances()
         enter = self.enterable()
         turn = self.turnable()
         untested = np.zeros(self.area, bool)
@@ -235,16 +278,19 @@ class Scene:
 
     def reachable(self) -> set[str]:
         """Every X that some believed sequence of moves ends facing."""
+        return set(self._memoised("reachable", self._reachable))
+
+    def _reachable(self) -> frozenset[str]:
         content = self.content()
         found: set[str] = set()
-        for name, (cost, _) in self._facings(self.distances()).items():
+        for name, (cost, _) in self._facings().items():
             dx, dy = DIRECTIONS[name]
             faced = _shift(content, -dx, -dy, fill=-1)
             for code in np.unique(faced[cost >= 0]):
                 label = self.label(int(code))
                 if label is not None:
                     found.add(label)
-        return found
+        return frozenset(found)
 
     def label(self, code: int) -> str | None:
         if code < 0:
@@ -255,12 +301,15 @@ class Scene:
 
     def plan(self, target: str) -> Plan | None:
         """The cheapest believed moves that end facing a cell holding ``target`` (None if none)."""
+        return self._memoised(f"plan {target}", lambda: self._plan(target))
+
+    def _plan(self, target: str) -> Plan | None:
         code = self._code_of(target)
         if code is None:
             return None
         content = self.content()
         dist = self.distances()
-        facings = self._facings(dist)
+        facings = self._facings()
         best = None
         for name in MOVE_ORDER:
             dx, dy = DIRECTIONS[name]
