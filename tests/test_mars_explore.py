@@ -221,6 +221,31 @@ def test_before_a_tool_is_made_the_explorer_looks_for_materials_never_tried_with
     assert explorer._last_chance("collect(tree)") == "collect(tree)", "only before a tool is made"
 
 
+def test_the_explorer_tunnels_through_stone_to_a_material_seen_out_of_reach_and_tries_it():
+    from test_mars_support import put
+
+    ex = importlib.import_module("walle_asp.envs.mars.explore")
+
+    explorer = _staged_explorer(ground="grass", radius=7, vitals=9)
+    env = explorer.env
+    for x in range(2, 7):
+        for y in range(-2, 3):
+            put(env, (x, y), "stone")
+    diamond = put(env, (4, 0), "diamond")
+    explorer.scene.observe(env)
+    assert "diamond" in explorer.scene.known and "diamond" not in explorer._reachable()
+    assert explorer._dig() is None, "no pickaxe: stone cannot be mined"
+    env.player.inventory["wood_pickaxe"] = 1
+    dig = explorer._dig()
+    px, py = explorer.scene.pos
+    assert dig == ex.Dig("diamond", ((px + 1, py), (px + 2, py), (px + 3, py))), dig
+    explorer._tunnel(dig)
+    assert [t.action for t in explorer.transitions] == ["collect(stone)", "collect(stone)", "collect(diamond)"]
+    assert all(t.success for t in explorer.transitions[:2]) and not explorer.transitions[2].success, "a diamond needs an iron pickaxe"
+    assert env.engine.world[diamond][0] == "diamond" and explorer.scene.pos == (px + 3, py)
+    assert explorer._dig() is None, "its collect has been tried"
+
+
 def test_a_hungry_explorer_walks_toward_a_cow_too_far_to_chase(monkeypatch):
     from test_mars_support import spawn
 

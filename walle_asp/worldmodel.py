@@ -189,8 +189,9 @@ _CONSTANT = re.compile(r"[a-z_][A-Za-z0-9_']*")
 
 
 def _bindable(term: A.AST) -> tuple:
-    """A term of a rule body as plain data that keeps its variables: like :func:`~walle_asp.astwalk.term_pattern`, with
-    ("var", name) for a named variable (``_`` is anything)."""
+    """A term of a rule body as plain data that keeps its variables: like
+    :func:`~walle_asp.astwalk.term_pattern`, with ("var", name) for a named variable (``_`` is
+    anything)."""
     if term.ast_type == A.ASTType.Variable:
         return ("var", term.name) if term.name != "_" else ANY
     if term.ast_type == A.ASTType.Function and not term.external:

@@ -1,6 +1,6 @@
 """An informative exploration policy: transitions for learning a world's rules.
 
-Each episode interleaves four kinds of choice, all drawn from a seeded generator:
+Each episode interleaves five kinds of choice, all drawn from a seeded generator:
 
 * **goals**: a place, make or collect achievement, pursued through the world's tech tree
   (which material yields a missing item, which station must be near), so that actions are also
@@ -12,6 +12,8 @@ Each episode interleaves four kinds of choice, all drawn from a seeded generator
   dusk, a walk to where the shelter can dig in;
 * **experiments**: a collect whose outcome with the tools now held what was seen leaves open
   (see ``Explorer._open``), tried while it is near, and farther afield before a tool is made.
+* **tunnels**: a few per episode, mining through stone to a material seen but out of reach whose
+  collect or drink no episode has tried (lava and diamonds lie inside mountains), then trying it.
 
 The policy is the recorder, not a learner: it reads the world's rules to steer (what gives an
 item, which materials kill or hurt when walked on, which it then avoids); the records hold only
@@ -118,6 +120,14 @@ EXPERIMENT_MOVES = 8
 """How far (in moves) an experiment's material may lie."""
 EXPERIMENT_FAR = 20
 """How far, when the next step makes a tool (the last chance to try without it)."""
+DIGS = 2
+DIG = 0.5
+DIG_STONES = 8
+DIG_REACH = 40
+"""Tunnels per episode through stone (each mined stone a recorded collect) to a material seen but
+out of reach whose collect or drink no episode has tried: lava and diamonds lie inside mountains,
+and common sense about them is what a run that never reaches them leaves untested. Taken with
+chance DIG per choice while one is open, at most DIG_STONES stones and DIG_REACH steps long."""
 UNSEEN_SEEKS = 5
 """Frontier walks per episode, before a tool is made, toward materials not yet seen whose collect
 holding the tools now held was never tried (once the tool is made, it never will be)."""
@@ -196,6 +206,7 @@ class Explorer:
         self.heading = self.rng.choice(sorted(DIRECTIONS.values()))
         self.lost_sites = 0
         self.unseen_seeks = 0
+        self.digs = 0
         self._dist_key = None
         self.queued: tuple[str, tuple[str, ...], list[str]] | None = None
 
@@ -213,6 +224,8 @@ class Explorer:
             self.used += 1
         elif isinstance(action, Seek):
             self._explore_frontier(action.material)
+        elif isinstance(action, Dig):
+            self._tunnel(action)
         elif action == EXPLORE:
             self._explore_frontier()
         elif action == EVADE:
@@ -222,30 +235,34 @@ class Explorer:
         else:
             if not self._approach(action) or self.env.done:
                 return
-            held = self._held()
-            if action.startswith("make(") and self._holds_for(_target_of(action)):
-                self.made_near.add((_target_of(action), self._stations_near()))
-            try:
-                result = self.skills.run(action, max_steps=self.left() - 1)
-            except EnvError:
-                if not self.env.done:
-                    raise
-                # a skill that stepped on after the episode ended (skills._unwall): no record
-                log.warning("%s: the episode ended inside %s", self.world.name, action)
-                self.used = self.steps
-                return
-            self.used += result.steps
-            t = result.transition
-            if action == "shelter" and not t.success:
-                self.shelter_failed_at = self.env.engine.step_count // 50
-            self.transitions.append(t)
-            self.seen[(t.action, t.success)] += 1
-            if t.action.startswith(("collect(", "drink(")) and (t.success or not t.stochastic):
-                self.outcomes.setdefault(t.action, []).append((held, t.success))
-            if t.action.startswith("go_to(") and not t.success and t.stochastic:
-                self.cooling[t.action[len("go_to("):-1]] = self.used + COOLDOWN
-            if result.steps == 0 and not t.success:
-                self._wander()
+            self._run(action)
+
+    def _run(self, action: str) -> None:
+        """Run ``action``'s skill from here and record its transition."""
+        held = self._held()
+        if action.startswith("make(") and self._holds_for(_target_of(action)):
+            self.made_near.add((_target_of(action), self._stations_near()))
+        try:
+            result = self.skills.run(action, max_steps=self.left() - 1)
+        except EnvError:
+            if not self.env.done:
+                raise
+            # a skill that stepped on after the episode ended (skills._unwall): no record
+            log.warning("%s: the episode ended inside %s", self.world.name, action)
+            self.used = self.steps
+            return
+        self.used += result.steps
+        t = result.transition
+        if action == "shelter" and not t.success:
+            self.shelter_failed_at = self.env.engine.step_count // 50
+        self.transitions.append(t)
+        self.seen[(t.action, t.success)] += 1
+        if t.action.startswith(("collect(", "drink(")) and (t.success or not t.stochastic):
+            self.outcomes.setdefault(t.action, []).append((held, t.success))
+        if t.action.startswith("go_to(") and not t.success and t.stochastic:
+            self.cooling[t.action[len("go_to("):-1]] = self.used + COOLDOWN
+        if result.steps == 0 and not t.success:
+            self._wander()
 
     def _approach(self, action: str) -> bool:
         """Unrecorded moves along the plan to a collect's (or a drink's) material, all but the last
@@ -312,6 +329,100 @@ class Explorer:
                 return
             self.skills.primitive(f"move_{direction}")
             self.used += 1
+
+    def _dig(self) -> "Dig | None":
+        """A tunnel to the nearest material seen but out of reach whose collect (or drink) was
+        never tried, when stone can be mined now (see DIGS)."""
+        if self.digs >= DIGS or "stone" not in self.world.collect or not self._expected("collect(stone)"):
+            return None
+        reachable = self._reachable()
+        targets = [m for m in sorted(self.world.collect) if m in self.scene.known and m not in reachable and m in self._ids_known()
+                   and not self.seen[(self._collect_action(m), True)] and not self.seen[(self._collect_action(m), False)]]
+        if not targets:
+            return None
+        cells = self._tunnel_path(targets)
+        return None if cells is None else Dig(cells[1], cells[0])
+
+    def _ids_known(self) -> set[str]:
+        return set(self.scene._mat_ids or ())
+
+    def _tunnel_path(self, targets: list[str]) -> tuple[tuple[tuple[int, int], ...], str] | None:
+        """The cheapest cells (a step each, a mined stone three) from here to a cell beside one of
+        ``targets``, over cells believed enterable or of stone (seen, no creature on it)."""
+        import heapq
+        scene = self.scene
+        stone = scene._mat_ids.get("stone") if scene._mat_ids else None
+        if stone is None:
+            return None
+        enter = scene.enterable()
+        mineable = scene.seen & (scene.material == stone)
+        for cell in scene.objects:
+            mineable[cell] = False
+        goal = np.zeros(scene.area, bool)
+        which: dict[tuple[int, int], str] = {}
+        for m in targets:
+            spots = scene.seen & (scene.material == scene._mat_ids[m])
+            near = _dilate4(spots) & ~spots & (enter | mineable)
+            for x, y in np.argwhere(near & ~goal):
+                which[(int(x), int(y))] = m
+            goal |= near
+        start = scene.pos
+        best = {start: (0, 0)}
+        back: dict[tuple[int, int], tuple[int, int]] = {}
+        queue = [(0, 0, start)]
+        while queue:
+            cost, stones, cell = heapq.heappop(queue)
+            if best.get(cell, (None,))[0] != cost:
+                continue
+            if goal[cell] and cell != start:
+                path = [cell]
+                while path[-1] in back:
+                    path.append(back[path[-1]])
+                return tuple(reversed(path[:-1])), which[cell]
+            if cost >= DIG_REACH:
+                continue
+            for name in MOVE_ORDER:
+                dx, dy = DIRECTIONS[name]
+                nxt = (cell[0] + dx, cell[1] + dy)
+                if not scene.inside(nxt):
+                    continue
+                mined = bool(mineable[nxt])
+                if not (enter[nxt] or mined) or stones + mined > DIG_STONES:
+                    continue
+                step = cost + (3 if mined else 1)
+                if nxt not in best or step < best[nxt][0]:
+                    best[nxt] = (step, stones + mined)
+                    back[nxt] = cell
+                    heapq.heappush(queue, (step, stones + mined, nxt))
+        return None
+
+    def _tunnel(self, dig: "Dig") -> None:
+        """Follow the dig's cells, mining (recorded collects) the stone on the way, then try the
+        material's collect or drink if it is now in reach."""
+        for cell in dig.cells:
+            here = self.scene.pos
+            direction = next((n for n, (dx, dy) in DIRECTIONS.items() if (here[0] + dx, here[1] + dy) == cell), None)
+            if direction is None or self.env.done or self.left() <= RESERVE + 4:
+                return
+            if self.env.engine.world[cell][0] == "stone":
+                if tuple(int(v) for v in self.env.player.facing) != DIRECTIONS[direction]:
+                    self.skills.primitive(f"move_{direction}")  # refused by the stone: turns to face it
+                    self.used += 1
+                if self.env.done or tuple(int(v) for v in self.env.player.facing) != DIRECTIONS[direction]:
+                    return
+                self._run("collect(stone)")
+                if self.env.done or self.env.engine.world[cell][0] == "stone":
+                    return
+            if not self._safe_move(direction):
+                return
+            self.skills.primitive(f"move_{direction}")
+            self.used += 1
+            if self.scene.pos == here:
+                return
+        action = self._collect_action(dig.material)
+        if not self.env.done and dig.material in self._reachable() and self._affordable(action):
+            if self._approach(action) and not self.env.done:
+                self._run(action)
 
     def _explore_frontier(self, seek: str | None = None) -> None:
         """Walk (unrecorded) toward a cell at the edge of the seen map: when seeking a material,
@@ -383,6 +494,10 @@ class Explorer:
             trial = self._experiment(EXPERIMENT_MOVES)
             if trial is not None:
                 return trial
+        dig = self._dig()
+        if dig is not None and self.rng.random() < DIG:
+            self.digs += 1
+            return dig
         if self.rng.random() < (PURSUE if self._campaign() is None else CAMPAIGN_PURSUE):
             action = self._pursue()
             if _exploring(action):
@@ -1017,6 +1132,14 @@ class Seek:
     """Explore the edge of the seen map nearest to where ``material`` is likely to lie."""
 
     material: str
+
+
+@dataclass(frozen=True)
+class Dig:
+    """A tunnel: cells to walk, mining the stone among them, to stand beside ``material``."""
+
+    material: str
+    cells: tuple[tuple[int, int], ...]
 
 
 @dataclass(frozen=True)
