@@ -30,7 +30,7 @@ from functools import lru_cache
 import clingo
 import clingo.ast as A
 
-from .astwalk import COMPARISONS, FLIPPED, atoms, may_match, plain_term, term_pattern, walk
+from .astwalk import COMPARISONS, FLIPPED, may_match, plain_term, term_pattern, walk
 from .records import Rule, RuleSet, Transition
 from .solver import Source, parse_ast
 
@@ -71,13 +71,31 @@ class _View:
     thresholds: dict[str, list[int]]
 
 
-def _count_usage(stm: A.AST, view: _ClauseView, exact: set[str], cuts: dict[str, set[int]]) -> bool:
-    """Record the items ``stm`` counts; return False when some count is used beyond constant comparisons."""
+def _typed(node: A.AST) -> list[tuple[A.AST, A.ASTType]]:
+    """``node`` and every node below it, each with its type (read once: clingo's AST attributes
+    are slow to reach)."""
+    return [(n, n.ast_type) for n in walk(node)]
+
+
+def _atoms_of(nodes: list[tuple[A.AST, A.ASTType]], name: str, arity: int) -> list[A.AST]:
+    """The function terms of the symbolic atoms ``name/arity`` among ``nodes``."""
+    out = []
+    for n, kind in nodes:
+        if kind == A.ASTType.SymbolicAtom:
+            sym = n.symbol
+            if sym.ast_type == A.ASTType.Function and sym.name == name and len(sym.arguments) == arity:
+                out.append(sym)
+    return out
+
+
+def _count_usage(nodes: list[tuple[A.AST, A.ASTType]], view: _ClauseView, exact: set[str], cuts: dict[str, set[int]]) -> bool:
+    """Record the items a statement (its ``nodes``) counts; return False when some count is used
+    beyond constant comparisons."""
     simple = True
     comparisons: dict[str, list[tuple[str, int]]] = {}
     other_uses: dict[str, int] = {}
-    for n in walk(stm):
-        if n.ast_type == A.ASTType.Comparison:
+    for n, kind in nodes:
+        if kind == A.ASTType.Comparison:
             guards = list(n.guards)
             if len(guards) == 1:
                 left, op, right = n.term, COMPARISONS[guards[0].comparison], guards[0].term
@@ -87,9 +105,9 @@ def _count_usage(stm: A.AST, view: _ClauseView, exact: set[str], cuts: dict[str,
                 if right.ast_type == A.ASTType.Variable and _int(left) is not None:
                     comparisons.setdefault(right.name, []).append((FLIPPED[op], _int(left)))
                     continue
-        if n.ast_type == A.ASTType.Variable:
+        if kind == A.ASTType.Variable:
             other_uses[n.name] = other_uses.get(n.name, 0) + 1
-    for atom in atoms(stm, "count", 3):
+    for atom in _atoms_of(nodes, "count", 3):
         item, value = atom.arguments[1], atom.arguments[2]
         if item.ast_type == A.ASTType.SymbolicTerm and item.symbol.type == clingo.SymbolType.Function and not item.symbol.arguments:
             name = item.symbol.name
@@ -126,17 +144,19 @@ def _rule_analysis(kind: str, clause: str) -> tuple[tuple[_ClauseView, ...], fro
         nonlocal all_exact
         if stm.ast_type != A.ASTType.Rule:
             return
-        for b in stm.body:
-            for n in walk(b):
-                if n.ast_type == A.ASTType.SymbolicAtom and n.symbol.ast_type == A.ASTType.Function:
+        literals = [(b, _typed(b)) for b in stm.body]
+        nodes = [(stm, A.ASTType.Rule)] + _typed(stm.head) + [n for _, typed in literals for n in typed]
+        for _, typed in literals:
+            for n, node_kind in typed:
+                if node_kind == A.ASTType.SymbolicAtom and n.symbol.ast_type == A.ASTType.Function:
                     body.add((n.symbol.name, len(n.symbol.arguments)))
         view = _ClauseView(reads_after=kind in ("effect", "may"), aux=kind == "aux")
-        for lit in stm.body:
-            if lit.ast_type == A.ASTType.Literal and lit.sign == A.Sign.NoSign:
-                view.occurs.extend(term_pattern(a.arguments[1]) for a in atoms(lit, "occurs", 2))
+        for lit, typed in literals:
+            if typed[0][1] == A.ASTType.Literal and lit.sign == A.Sign.NoSign:
+                view.occurs.extend(term_pattern(a.arguments[1]) for a in _atoms_of(typed, "occurs", 2))
         if kind == "aux":
             view.occurs = []
-        holds = [a.arguments[1] for a in atoms(stm, "holds", 2)]
+        holds = [a.arguments[1] for a in _atoms_of(nodes, "holds", 2)]
         view.holds = [term_pattern(p) for p in holds]
         for pattern in holds:
             if pattern.ast_type == A.ASTType.Function and pattern.name == "has":
@@ -147,7 +167,7 @@ def _rule_analysis(kind: str, clause: str) -> tuple[tuple[_ClauseView, ...], fro
                     all_exact = True
             elif pattern.ast_type == A.ASTType.Variable:
                 all_exact = True
-        if not _count_usage(stm, view, exact, cuts):
+        if not _count_usage(nodes, view, exact, cuts):
             all_exact = True
         clauses.append(view)
 
