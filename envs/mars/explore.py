@@ -26,6 +26,7 @@ arguments give the same transitions: every draw comes from the seed, never from 
 
 from __future__ import annotations
 
+import heapq
 import logging
 import random
 from collections import Counter
@@ -336,32 +337,25 @@ class Explorer:
         if self.digs >= DIGS or "stone" not in self.world.collect or not self._expected("collect(stone)"):
             return None
         reachable = self._reachable()
-        targets = [m for m in sorted(self.world.collect) if m in self.scene.known and m not in reachable and m in self._ids_known()
+        targets = [m for m in sorted(self.world.collect) if m in self.scene.known and m not in reachable
                    and not self.seen[(self._collect_action(m), True)] and not self.seen[(self._collect_action(m), False)]]
         if not targets:
             return None
         cells = self._tunnel_path(targets)
         return None if cells is None else Dig(cells[1], cells[0])
 
-    def _ids_known(self) -> set[str]:
-        return set(self.scene._mat_ids or ())
-
     def _tunnel_path(self, targets: list[str]) -> tuple[tuple[tuple[int, int], ...], str] | None:
         """The cheapest cells (a step each, a mined stone three) from here to a cell beside one of
         ``targets``, over cells believed enterable or of stone (seen, no creature on it)."""
-        import heapq
         scene = self.scene
-        stone = scene._mat_ids.get("stone") if scene._mat_ids else None
-        if stone is None:
-            return None
         enter = scene.enterable()
-        mineable = scene.seen & (scene.material == stone)
+        mineable = scene.holding("stone")
         for cell in scene.objects:
             mineable[cell] = False
         goal = np.zeros(scene.area, bool)
         which: dict[tuple[int, int], str] = {}
         for m in targets:
-            spots = scene.seen & (scene.material == scene._mat_ids[m])
+            spots = scene.holding(m)
             near = _dilate4(spots) & ~spots & (enter | mineable)
             for x, y in np.argwhere(near & ~goal):
                 which[(int(x), int(y))] = m

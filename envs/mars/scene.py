@@ -183,6 +183,13 @@ class Scene:
             out[x, y] = 100 + CREATURE_KINDS.index(kind)
         return out
 
+    def holding(self, material: str) -> np.ndarray:
+        """Per cell: seen, and of ``material`` when last seen (a new array)."""
+        code = self._code_of(material)
+        if code is None or code >= 100:
+            return np.zeros(self.area, bool)
+        return self.seen & (self.material == code)
+
     def _code_of(self, target: str) -> int | None:
         if target in CREATURE_KINDS:
             return 100 + CREATURE_KINDS.index(target)
