@@ -71,8 +71,10 @@ def term_pattern(term: A.AST) -> tuple:
     return ANY
 
 
-def may_match(pattern: tuple, term: tuple) -> bool:
-    """False only when ``pattern`` cannot unify with the ground ``term`` (both plain data)."""
+def may_match(pattern: tuple, term: tuple, env: dict[str, tuple] | None = None) -> bool:
+    """False only when ``pattern`` cannot unify with the ground ``term`` (both plain data). A
+    ("var", name) pattern matches anything, or, given ``env``, binds ``name`` there and matches
+    only the term it is bound to."""
     kind = pattern[0]
     if kind == "sym":
         return pattern[1] == term
@@ -80,5 +82,7 @@ def may_match(pattern: tuple, term: tuple) -> bool:
         _, name, args = pattern
         if term[0] != "f" or term[1] != name or len(term[2]) != len(args):
             return False
-        return all(may_match(p, t) for p, t in zip(args, term[2]))
+        return all(may_match(p, t, env) for p, t in zip(args, term[2]))
+    if kind == "var" and env is not None:
+        return env.setdefault(pattern[1], term) == term
     return True

@@ -199,23 +199,6 @@ def _bindable(term: A.AST) -> tuple:
     return term_pattern(term)
 
 
-def _bind(pattern: tuple, term: tuple, env: dict[str, tuple]) -> bool:
-    """Match ``pattern`` (from :func:`_bindable`) with the ground ``term``, binding its variables in
-    ``env``; False when they cannot match."""
-    kind = pattern[0]
-    if kind == "var":
-        bound = env.setdefault(pattern[1], term)
-        return bound == term
-    if kind == "sym":
-        return pattern[1] == term
-    if kind == "fun":
-        _, name, args = pattern
-        if term[0] != "f" or term[1] != name or len(term[2]) != len(args):
-            return False
-        return all(_bind(p, t, env) for p, t in zip(args, term[2]))
-    return True
-
-
 def _substitute(pattern: tuple, env: dict[str, tuple]) -> tuple:
     """``pattern`` with its bound variables replaced by their values and the others by anything."""
     kind = pattern[0]
@@ -259,11 +242,11 @@ class _Statement:
     reads: "_Reads"
 
     def fires(self, action: tuple, defined: set[tuple[str, int]], possible: dict[tuple[str, int], list[tuple]]):
-        """The atom it may define (signature, pattern) on ``action`` when of the atoms the rules
-        define (predicates ``defined``) only those matching ``possible`` can hold; or None when
-        it cannot fire (``False``) or fires defining nothing (``True``)."""
+        """Whether it may fire on ``action`` when of the atoms the rules define (predicates
+        ``defined``) only those matching ``possible`` can hold: False if not; if so, the atom it
+        may define, (signature, pattern), or True when it defines none."""
         env: dict[str, tuple] = {}
-        if not all(_bind(p, action, env) for p in self.actions):
+        if not all(may_match(p, action, env) for p in self.actions):
             return False
         for signature, pattern in self.needs:
             if signature in defined:
