@@ -188,3 +188,14 @@ def test_a_certain_cost_entails_the_requirement_no_failure_showed():
     cheap = Transition(id="t4", before=["has(iron,2)", "facing(grass)"], action="place(furnace)", success=True, after=["near(furnace)"])
     kept = {r.id for r in align([placed + [cheap]], NO_PRIOR, AlignConfig()).ruleset.rules}
     assert "r_place_furnace_lacks_iron_4" not in kept
+
+
+def test_the_aligner_refuses_a_transition_id_it_was_given_before():
+    from walle_asp.errors import RecordError
+
+    aligner = Aligner(PRIOR)
+    batch = episode(random.Random(3), 0, 20)
+    aligner.step(batch)
+    with pytest.raises(RecordError, match=r"transition id 'e0-t0' given to the aligner twice"):
+        aligner.step(episode(random.Random(4), 0, 20))
+    assert len(aligner.buffer) == 20 and len(aligner.iterations) == 1, "nothing of the refused batch was kept"

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from walle_asp.consistency import check, fire_table
+from walle_asp.consistency import FireCache, check, fire_table
 from walle_asp.facts import transition_facts
 from walle_asp.records import Transition
 from walle_asp.resources import encoding
@@ -140,3 +140,63 @@ may(r_sapling, T, gained(sapling, 1)) :- occurs(T, collect(grass)), not failed(T
     assert stat.refuted and stat.contradicts == 0
     once = many + [T(99, [], "collect(grass)", True, ["has(sapling,1)"])]
     assert not check([rules], once).rules[0].refuted
+
+
+# ------------------------------------------------------------ the fire cache of a growing buffer
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.lists(rule_text, min_size=2, max_size=8, unique_by=lambda r: r.split(",")[0]), st.integers(0, 10**6))
+def test_a_fire_cache_gives_the_tables_of_grounding_everything_as_the_buffer_grows(rules, seed):
+    rules = [r.replace("holds(T, facing(X))", "holds(T, facing(grass))") for r in rules]
+    rng = random.Random(seed)
+    transitions = [
+        Transition(id=f"t{j}", before=[f"has({i},{rng.randint(1, 5)})" for i in ITEMS if rng.random() < 0.6] + [f for f in FLUENTS if rng.random() < 0.4],
+                   action=rng.choice(ACTIONS), success=rng.random() < 0.5)
+        for j in range(45)
+    ]
+    cache = FireCache()
+    for end in (15, 30, 45):
+        some = gate_text("\n".join(r for r in rules if rng.random() < 0.7) + "\n")  # rules come and go between calls
+        assert fire_table(some, transitions[:end], cache=cache) == fire_table(some, transitions[:end])
+
+
+def test_a_fire_cache_grounds_a_known_rule_only_on_new_transitions_and_a_new_rule_on_all(monkeypatch):
+    import walle_asp.consistency as consistency
+
+    grounded: list[tuple[tuple[str, ...], int]] = []
+    real = consistency._fire_table
+
+    def counting(rulesets, transitions, timeout):
+        grounded.append((tuple(r.id for rs in rulesets for r in rs.rules), len(transitions)))
+        return real(rulesets, transitions, timeout)
+
+    monkeypatch.setattr(consistency, "_fire_table", counting)
+    cache = FireCache()
+    first = gate_text("fails(r_table_wood, T) :- occurs(T, place(table)), count(T, wood, N), N < 2.\n")
+    both = gate_text(RULES.split("% r_table_cost")[0])
+    fire_table(first, TRANSITIONS[:5], cache=cache)
+    table = fire_table(both, TRANSITIONS, cache=cache)
+    assert grounded[0] == (("r_table_wood",), 5)
+    assert sorted(grounded[1:]) == [(("r_never", "r_pick_table"), 8), (("r_table_wood",), 3)]
+    assert fire_table(both, TRANSITIONS, cache=cache) == table
+    assert len(grounded) == 3, "nothing new: nothing grounded"
+    assert table == fire_table(both, TRANSITIONS)
+
+
+def test_a_fire_cache_stands_aside_for_rules_that_read_other_rules_or_auxiliaries():
+    from walle_asp.records import Rule, RuleSet
+
+    cache = FireCache()
+    with_aux = gate_text("% mines/2: the action mines M\nmines(T, M) :- occurs(T, collect(M)).\n"
+                         "fails(r_stone, T) :- mines(T, stone), count(T, wood_pickaxe, 0).\n")
+    assert not FireCache.applies([with_aux])
+    stone = [T(1, [], "collect(stone)", False), T(2, ["has(wood_pickaxe,1)"], "collect(stone)", True)]
+    assert fire_table(with_aux, stone, cache=cache).fires == {"r_stone": frozenset({"t1"})}
+    with_effect = gate_text(RULES)
+    assert not FireCache.applies([with_effect])
+    assert fire_table(with_effect, TRANSITIONS, cache=cache) == fire_table(with_effect, TRANSITIONS)
+    assert cache.done == {}
+    # the gate refuses a failure rule that reads failed/1 or fails/2; the cache would stand aside too
+    reads = Rule(id="r_after", clause="fails(r_after,T) :- occurs(T,sleep), not fails(r_other,T).")
+    assert not FireCache.applies([RuleSet(rules=(reads,))])

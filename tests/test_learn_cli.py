@@ -46,6 +46,15 @@ def test_learn_refuses_a_missing_transition_file(cli, tmp_path):
     assert not (tmp_path / "r.lp").exists()
 
 
+def test_learn_refuses_transition_files_that_share_an_id(cli, tmp_path):
+    first, second = tmp_path / "a.jsonl", tmp_path / "b.jsonl"
+    write_transitions(first, episode(random.Random(1), 0, 10))
+    write_transitions(second, episode(random.Random(2), 0, 10))
+    code, _, err = cli("learn", "--transitions", first, second, "--out", tmp_path / "r.lp", "--no-progress")
+    assert code == 2 and f"{second}: transition id 'e0-t0' also appears in {first}" in err
+    assert not (tmp_path / "r.lp").exists()
+
+
 def test_kg_show_draws_a_rule_file(cli, tmp_path, write):
     rules = write("r.lp", "\n".join(r.clause for r in PRIOR.rules) + "\neffect(r_cost, T, lost(wood, 2)) :- occurs(T, place(table)), not failed(T).\n")
     code, out, err = cli("kg", "show", "--rules", rules, "--out", tmp_path / "kg.png")

@@ -25,8 +25,8 @@ from dataclasses import dataclass, field
 
 from pydantic import BaseModel, ConfigDict
 
-from .consistency import check, fire_table
-from .errors import RuleFileError
+from .consistency import FireCache, check, fire_table
+from .errors import RecordError, RuleFileError
 from .induce.effects import effect_candidates
 from .induce.failures import Candidate as Proposal
 from .induce.failures import clause_for, failure_candidates, rule_id
@@ -241,10 +241,16 @@ class Aligner:
         self.model = RuleSet(header=self.header, rules=prior.rules)
         self.iterations: list[IterationLog] = []
         self._prior_wrong: set[str] = set()
+        self._fires = FireCache()
+        """Where the candidates fired on the buffer so far (most come back at every step)."""
+        self._ids: set[str] = set()
 
-    def _prior_mispredicted(self, batch: Sequence[Transition]) -> set[str]:
+    def _prior_mispredicted(self, batch: Sequence[Transition], buffer_report: CheckReport) -> set[str]:
+        """What the prior mispredicts of ``batch``: read off its report on the buffer (which holds the
+        batch; a prediction is made transition by transition), or asked of the prior predictor."""
         if self.config.prior_predictor is None:
-            return set(check([self.prior], batch, explain=False).mispredicted)
+            ids = {t.id for t in batch}
+            return {t for t in buffer_report.mispredicted if t in ids}
         predicted = self.config.prior_predictor(batch)
         return {t.id for t in batch if predicted.get(t.id, True) != t.success}
 
@@ -255,15 +261,16 @@ class Aligner:
         start = time.perf_counter()
         cfg = self.config
         batch = list(batch)
+        self._admit(batch)
         # 2. the current model on the new batch, before learning from it
-        prior_new = self._prior_mispredicted(batch) if batch else None
         model_new = check([self.model], batch, explain=False) if batch else None
-        cover_new, prior_wrong_new = cover_rate(prior_new, model_new, batch) if batch else (None, 0)
         self.buffer.extend(batch)
         buffer = self.buffer
+        prior_report = check([self.prior], buffer, explain=False)
+        prior_new = self._prior_mispredicted(batch, prior_report) if batch else None
+        cover_new, prior_wrong_new = cover_rate(prior_new, model_new, batch) if batch else (None, 0)
 
         # 3. prior rules no transition contradicts
-        prior_report = check([self.prior], buffer, explain=False)
         survivors = _surviving(self.prior, prior_report)
         survivors += _earning(_revisions(self.prior, survivors, buffer), survivors, buffer)
         survivor_set = RuleSet(header=self.header, rules=tuple(survivors))
@@ -298,7 +305,7 @@ class Aligner:
         covers: dict[str, int] = {}
         result = None
         if valid and mispredicted:
-            table = fire_table(RuleSet(rules=tuple(p.rule for p in valid)), buffer)
+            table = fire_table(RuleSet(rules=tuple(p.rule for p in valid)), buffer, cache=self._fires)
             sizes = {p.rule.id: p.size for p in valid}
             problem = SelectionProblem(
                 candidates=tuple(Candidate(rid, fires, sizes[rid]) for rid, fires in sorted(table.fires.items()) if fires),
@@ -367,6 +374,15 @@ class Aligner:
         self.iterations.append(entry)
         log.info("iteration %d: %s", entry.iteration, entry.model_dump())
         return entry
+
+    def _admit(self, batch: Sequence[Transition]) -> None:
+        """Transition ids name transitions in fire tables and the cache: each may come only once."""
+        ids = set(self._ids)
+        for t in batch:
+            if t.id in ids:
+                raise RecordError(f"transition id {t.id!r} given to the aligner twice (ids must be unique across batches)")
+            ids.add(t.id)
+        self._ids = ids
 
     def should_stop(self) -> bool:
         patience = self.config.patience

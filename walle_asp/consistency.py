@@ -10,7 +10,7 @@ contradiction a successful transition without the predicted effect.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import math
 
@@ -19,13 +19,14 @@ import clingo.ast as A
 
 from .facts import asp_string, items_of, transition_facts
 from .glosses import chance_of
-from .situations import Situations, group
+from .situations import Situations, body_predicates, group
 from .records import CheckReport, Explanation, RuleSet, RuleStats, Transition
 from .resources import encoding
 from .rulefile import program_text, referenced_items
 from .solver import Session, Source, parse_ast
 
 _VOCABULARY_ATOMS = {("holds", 2), ("occurs", 2), ("count", 3)}
+_OTHER_RULES_CONCLUSIONS = {("fails", 2), ("failed", 1)}
 
 
 def evidence_needed(probability: float) -> int:
@@ -84,14 +85,55 @@ def _fired(model, situations: Situations) -> dict[str, set[str]]:
     return fires
 
 
-def fire_table(rulesets: RuleSet | Sequence[RuleSet], transitions: Sequence[Transition], *, timeout: float = 120.0) -> FireTable:
+def fire_table(rulesets: RuleSet | Sequence[RuleSet], transitions: Sequence[Transition], *, timeout: float = 120.0, cache: "FireCache | None" = None) -> FireTable:
+    """``cache``: what earlier tables found, for rules that fire or not whatever else is in the
+    program (see :class:`FireCache`); other rule sets are grounded whole, as without one."""
     rulesets = [rulesets] if isinstance(rulesets, RuleSet) else list(rulesets)
+    if cache is not None and FireCache.applies(rulesets):
+        return cache.table(rulesets, transitions, timeout)
+    return _fire_table(rulesets, transitions, timeout)
+
+
+def _fire_table(rulesets: list[RuleSet], transitions: Sequence[Transition], timeout: float) -> FireTable:
     session, situations = _session(rulesets, transitions, Source("<show>", "fires(R,T) :- fails(R,T), own(R,T).\n#show fires/2.\n"))
     session.ground()
     fired = _fired(session.solve(timeout=timeout).model, situations)
     fires = {r.id: frozenset(fired.get(r.id, ())) for rs in rulesets for r in rs.rules if r.kind == "fail"}
     predicted = frozenset(t for s in fires.values() for t in s)
     return FireTable(fires, predicted)
+
+
+@dataclass
+class FireCache:
+    """Where failure rules fired, kept across the fire tables of a buffer that only grows (an
+    aligner's): a rule met again is grounded only on the transitions it has not yet been evaluated
+    on. Sound for a rule set of failure rules alone that read no rule's conclusions (``fails/2``,
+    ``failed/1``): each then fires on a transition or not whatever else is in the program. A
+    transition id must name the same transition in every call."""
+
+    done: dict[str, tuple[frozenset[str], frozenset[str]]] = field(default_factory=dict)
+    """Per clause: the ids of the transitions it was evaluated on, and of those it fired on."""
+
+    @staticmethod
+    def applies(rulesets: Sequence[RuleSet]) -> bool:
+        return all(r.kind == "fail" and not body_predicates(r) & _OTHER_RULES_CONCLUSIONS for rs in rulesets for r in rs.rules)
+
+    def table(self, rulesets: Sequence[RuleSet], transitions: Sequence[Transition], timeout: float) -> FireTable:
+        ids = frozenset(t.id for t in transitions)
+        rules = [r for rs in rulesets for r in rs.rules]
+        pending: dict[frozenset[str], list] = {}
+        for rule in rules:
+            evaluated = self.done.get(rule.clause, (frozenset(), frozenset()))[0]
+            missing = ids - evaluated
+            if missing:
+                pending.setdefault(missing, []).append(rule)
+        for missing, group_rules in pending.items():
+            part = _fire_table([RuleSet(rules=tuple(group_rules))], [t for t in transitions if t.id in missing], timeout)
+            for rule in group_rules:
+                evaluated, fired = self.done.get(rule.clause, (frozenset(), frozenset()))
+                self.done[rule.clause] = (evaluated | missing, fired | part.fires[rule.id])
+        fires = {r.id: self.done[r.clause][1] & ids for r in rules}
+        return FireTable(fires, frozenset(t for s in fires.values() for t in s))
 
 
 def _ratio(a: int, b: int) -> float | None:

@@ -15,6 +15,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from .align import AlignConfig, AlignmentResult, IterationLog, align
+from .errors import RecordError
 from .kg import build
 from .records import RuleFileHeader, RuleSet, Transition, atomic_write_text, read_transitions, write_transitions
 from .resources import shipped_rules
@@ -72,8 +73,12 @@ def learn_world(
 def learn_transitions(paths: Sequence[str], *, prior: RuleSet | None = None, config: AlignConfig | None = None, on_iteration=None, learner: str = "walle-asp symbolic", world: str | None = None) -> AlignmentResult:
     """Align on recorded transitions: one iteration per episode when records name episodes, else per file."""
     batches: list[list[Transition]] = []
+    first_in: dict[str, str] = {}
     for p in paths:
         ts = read_transitions(p)
+        for t in ts:
+            if first_in.setdefault(t.id, str(p)) != str(p):
+                raise RecordError(f"{p}: transition id {t.id!r} also appears in {first_in[t.id]}")
         episodes = sorted({t.episode for t in ts if t.episode is not None})
         if episodes and all(t.episode is not None for t in ts):
             batches.extend([t for t in ts if t.episode == e] for e in episodes)

@@ -191,7 +191,8 @@ def _analyse(rules: Sequence[Rule]) -> _View:
     return _View(clauses, exact, all_exact, thresholds)
 
 
-def _body_predicates(rule: Rule) -> set[tuple[str, int]]:
+def body_predicates(rule: Rule) -> set[tuple[str, int]]:
+    """The predicates (name, arity) the bodies of ``rule``'s statements read."""
     return set(_rule_analysis(rule.kind, rule.clause)[4])
 
 
@@ -214,7 +215,7 @@ def scopes(rulesets: Sequence[RuleSet]) -> list[Scope]:
     out = []
     for rule in rules:
         if rule.kind == "fail":
-            reads_aux = bool(_body_predicates(rule) & aux_names)
+            reads_aux = bool(body_predicates(rule) & aux_names)
             out.append(Scope(rule.id, (rule.id,), _analyse([rule] + (aux if reads_aux else [])), False))
     effects = [r for r in rules if r.kind in ("effect", "may")]
     if effects:
