@@ -178,6 +178,35 @@ def test_beliefs_are_the_callers():
     assert common.plan("lava") is None
 
 
+def test_the_compiled_search_counts_the_moves_of_a_plain_breadth_first_search():
+    from collections import deque
+
+    import numpy as np
+
+    from walle_asp.envs.mars.scene import _breadth_first
+
+    def plain(enter, start):
+        dist = np.full(enter.shape, -1, np.int32)
+        dist[start] = 0
+        queue = deque([start])
+        while queue:
+            x, y = queue.popleft()
+            for nx, ny in ((x + 1, y), (x - 1, y), (x, y + 1), (x, y - 1)):
+                if 0 <= nx < enter.shape[0] and 0 <= ny < enter.shape[1] and enter[nx, ny] and dist[nx, ny] < 0:
+                    dist[nx, ny] = dist[x, y] + 1
+                    queue.append((nx, ny))
+        return dist
+
+    rng = np.random.default_rng(12)
+    for _ in range(30):
+        enter = rng.random((int(rng.integers(1, 20)), int(rng.integers(1, 20)))) < rng.uniform(0.2, 0.95)
+        start = (int(rng.integers(enter.shape[0])), int(rng.integers(enter.shape[1])))
+        assert (_breadth_first(enter, *start) == plain(enter, start)).all()
+    walled = np.ones((3, 3), bool)
+    walled[1, :] = False
+    assert _breadth_first(walled, 1, 1).tolist() == [[2, 1, 2], [-1, 0, -1], [2, 1, 2]], "the start counts, whatever it is"
+
+
 def test_the_scene_searches_again_when_its_memory_or_the_beliefs_change():
     env = fresh("default")
     stage(env, ground="grass", radius=5)

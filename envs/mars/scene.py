@@ -20,6 +20,7 @@ from __future__ import annotations
 from collections import OrderedDict
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 
 from .engine import DIRECTIONS
@@ -232,22 +233,7 @@ class Scene:
         return self._memoised("distances", self._distances)
 
     def _distances(self) -> np.ndarray:
-        enter = self.enterable()
-        dist = np.full(self.area, -1, np.int32)
-        frontier = np.zeros(self.area, bool)
-        frontier[self.pos] = True
-        dist[self.pos] = 0
-        step = 0
-        while frontier.any():
-            step += 1
-            grown = np.zeros(self.area, bool)
-            grown[1:, :] |= frontier[:-1, :]
-            grown[:-1, :] |= frontier[1:, :]
-            grown[:, 1:] |= frontier[:, :-1]
-            grown[:, :-1] |= frontier[:, 1:]
-            frontier = grown & enter & (dist < 0)
-            dist[frontier] = step
-        return dist
+        return _breadth_first(self.enterable(), self.pos[0], self.pos[1])
 
     def _facings(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """For each direction d: per cell, the cost of standing there facing d (-1: impossible)
@@ -411,3 +397,27 @@ def _shift(array: np.ndarray, dx: int, dy: int, fill=False) -> np.ndarray:
     ys_in = slice(max(-dy, 0), h + min(-dy, 0))
     out[xs_out, ys_out] = array[xs_in, ys_in]
     return out
+
+
+@numba.njit(cache=True)
+def _breadth_first(enter: np.ndarray, x0: int, y0: int) -> np.ndarray:
+    """Moves from (x0, y0) to each cell over cells where ``enter`` holds (-1: not reachable); the
+    start counts whatever it is. Compiled: the explorer and the agents ask this thousands of times
+    an episode, and a search over numpy arrays of the whole map took a millisecond each."""
+    width, height = enter.shape
+    dist = np.full((width, height), -1, np.int32)
+    queue_x = np.empty(width * height, np.int32)
+    queue_y = np.empty(width * height, np.int32)
+    dist[x0, y0] = 0
+    queue_x[0], queue_y[0] = x0, y0
+    head, tail = 0, 1
+    while head < tail:
+        x, y = queue_x[head], queue_y[head]
+        head += 1
+        for dx, dy in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+            nx, ny = x + dx, y + dy
+            if 0 <= nx < width and 0 <= ny < height and enter[nx, ny] and dist[nx, ny] < 0:
+                dist[nx, ny] = dist[x, y] + 1
+                queue_x[tail], queue_y[tail] = nx, ny
+                tail += 1
+    return dist
