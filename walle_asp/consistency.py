@@ -129,9 +129,11 @@ class FireCache:
                 pending.setdefault(missing, []).append(rule)
         for missing, group_rules in pending.items():
             part = _fire_table([RuleSet(rules=tuple(group_rules))], [t for t in transitions if t.id in missing], timeout)
+            merged: dict[int, tuple[frozenset[str], frozenset[str]]] = {}  # rules evaluated alike share one set
             for rule in group_rules:
                 evaluated, fired = self.done.get(rule.clause, (frozenset(), frozenset()))
-                self.done[rule.clause] = (evaluated | missing, fired | part.fires[rule.id])
+                _, union = merged.setdefault(id(evaluated), (evaluated, evaluated | missing))
+                self.done[rule.clause] = (union, fired | part.fires[rule.id])
         fires = {r.id: self.done[r.clause][1] & ids for r in rules}
         return FireTable(fires, frozenset(t for s in fires.values() for t in s))
 
