@@ -199,3 +199,28 @@ def test_the_aligner_refuses_a_transition_id_it_was_given_before():
     with pytest.raises(RecordError, match=r"transition id 'e0-t0' given to the aligner twice"):
         aligner.step(episode(random.Random(4), 0, 20))
     assert len(aligner.buffer) == 20 and len(aligner.iterations) == 1, "nothing of the refused batch was kept"
+
+
+def test_the_gate_judges_each_candidate_clause_once_and_keeps_its_verdict(monkeypatch):
+    import walle_asp.align as align_module
+    from walle_asp.induce.failures import Candidate as Proposal
+    from walle_asp.records import Rule
+
+    gated: list[str] = []
+    real = align_module.gate_text
+
+    def counting(text, name):
+        gated.append(text)
+        return real(text, name)
+
+    monkeypatch.setattr(align_module, "gate_text", counting)
+    good = Proposal(Rule(id="r_good", clause="fails(r_good,T) :- occurs(T,sleep), count(T,energy,N), N > 8."), 2, 1)
+    bad = Proposal(Rule(id="r_bad", clause="fails(r_bad,T) :- occurs(T,sleep), N > 8."), 2, 1)  # unsafe
+    verdicts: dict[str, bool] = {}
+    assert align_module._gate([good, bad], verdicts) == [good]
+    assert verdicts == {good.rule.clause: True, bad.rule.clause: False}
+    first = len(gated)
+    assert align_module._gate([bad, good], verdicts) == [good] and len(gated) == first, "judged before: not gated again"
+    other = Proposal(Rule(id="r_other", clause="fails(r_other,T) :- occurs(T,sleep), holds(T,night)."), 2, 1)
+    assert align_module._gate([good, other], verdicts) == [good, other]
+    assert gated[first:] == [other.rule.clause + "\n"], "only the new clause is gated"

@@ -244,6 +244,8 @@ class Aligner:
         self._fires = FireCache()
         """Where the candidates fired on the buffer so far (most come back at every step)."""
         self._ids: set[str] = set()
+        self._verdicts: dict[str, bool] = {}
+        """The gate's word on each candidate clause so far (candidates come back at every step)."""
 
     def _prior_mispredicted(self, batch: Sequence[Transition], buffer_report: CheckReport) -> set[str]:
         """What the prior mispredicts of ``batch``: read off its report on the buffer (which holds the
@@ -299,7 +301,7 @@ class Aligner:
         proposals = _dedupe(proposals)
 
         # 6. gate, check, select
-        valid = _gate(proposals)
+        valid = _gate(proposals, self._verdicts)
         llm_counts["valid"] = sum(1 for p in valid if (p.rule.provenance.learner or "").startswith("llm"))
         selected_rules: list[Rule] = []
         covers: dict[str, int] = {}
@@ -323,7 +325,7 @@ class Aligner:
         if cfg.learn_effects:
             known = {k for r in survivors if (k := _effect_key(r))}
             fresh = [p.rule for p in effect_candidates(buffer, cfg.bias) if _effect_key(p.rule) not in known]
-            fresh = [p.rule for p in _gate([Proposal(r, 0, 0) for r in fresh])]
+            fresh = [p.rule for p in _gate([Proposal(r, 0, 0) for r in fresh], self._verdicts)]
             if fresh:
                 report = check([self._ruleset(survivors + selected_rules), RuleSet(rules=tuple(fresh))], buffer, explain=False)
                 bad = {r.id for r in report.rules if r.contradicts or r.refuted}
@@ -404,8 +406,15 @@ def _dedupe(proposals: Iterable[Proposal]) -> list[Proposal]:
     return list(seen.values())
 
 
-def _gate(proposals: Sequence[Proposal]) -> list[Proposal]:
-    """The gate for every proposal: invalid ones are dropped (each one alone, with its message logged)."""
+def _gate(proposals: Sequence[Proposal], verdicts: dict[str, bool] | None = None) -> list[Proposal]:
+    """The gate for every proposal: invalid ones are dropped (each one alone, with its message logged).
+    ``verdicts``: the gate's word on clauses met before (a clause passes or fails alone), kept
+    between calls; only clauses it has not judged are gated."""
+    if verdicts is not None:
+        fresh = [p for p in proposals if p.rule.clause not in verdicts]
+        passed = {p.rule.clause for p in _gate(fresh)}
+        verdicts.update((p.rule.clause, p.rule.clause in passed) for p in fresh)
+        return [p for p in proposals if verdicts[p.rule.clause]]
     if not proposals:
         return []
     try:
