@@ -379,12 +379,12 @@ class Aligner:
 
     def _admit(self, batch: Sequence[Transition]) -> None:
         """Transition ids name transitions in fire tables and the cache: each may come only once."""
-        ids = set(self._ids)
+        fresh: set[str] = set()
         for t in batch:
-            if t.id in ids:
+            if t.id in self._ids or t.id in fresh:
                 raise RecordError(f"transition id {t.id!r} given to the aligner twice (ids must be unique across batches)")
-            ids.add(t.id)
-        self._ids = ids
+            fresh.add(t.id)
+        self._ids |= fresh
 
     def should_stop(self) -> bool:
         patience = self.config.patience

@@ -30,15 +30,6 @@ def walk(node: A.AST):
                     yield from walk(item)
 
 
-def atoms(node: A.AST, name: str, arity: int) -> list[A.AST]:
-    """The function terms of the symbolic atoms ``name/arity`` below ``node``."""
-    return [
-        n.symbol
-        for n in walk(node)
-        if n.ast_type == A.ASTType.SymbolicAtom and n.symbol.ast_type == A.ASTType.Function and n.symbol.name == name and len(n.symbol.arguments) == arity
-    ]
-
-
 def has_variable(node: A.AST) -> bool:
     return any(n.ast_type == A.ASTType.Variable for n in walk(node))
 

@@ -341,8 +341,11 @@ class Explorer:
                    and not self.seen[(self._collect_action(m), True)] and not self.seen[(self._collect_action(m), False)]]
         if not targets:
             return None
-        cells = self._tunnel_path(targets)
-        return None if cells is None else Dig(cells[1], cells[0])
+        found = self._tunnel_path(targets)
+        if found is None:
+            return None
+        cells, material = found
+        return Dig(material, cells)
 
     def _tunnel_path(self, targets: list[str]) -> tuple[tuple[tuple[int, int], ...], str] | None:
         """The cheapest cells (a step each, a mined stone three) from here to a cell beside one of
