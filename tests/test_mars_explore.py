@@ -93,6 +93,35 @@ def test_probes_favour_an_outcome_not_yet_recorded():
     assert explorer._novelty("drink(lava)") == 1.0
 
 
+def test_the_last_episode_tries_a_kind_never_seen_to_fail_where_it_fails():
+    from walle_asp.envs.mars.explore import Explorer
+
+    explorer = Explorer(load_world("default"), seed=0, steps=400)
+    explorer._begin(0)
+    assert explorer._owed_failure() is None, "only the run's last episode owes it"
+    explorer.last = True
+    explorer.seen[("make(wood_pickaxe)", True)] += 1  # no first make or place is owed
+    explorer.seen[("place(table)", True)] += 1
+    owed = explorer._owed_failure()
+    assert owed.startswith("place(") and explorer._expected(owed) is False
+    assert explorer._choose() == owed, "before any goal, probe or experiment"
+    explorer.seen[(owed, False)] += 1
+    owed = explorer._owed_failure()
+    assert owed.startswith("make(") and explorer._expected(owed) is False
+    explorer.seen[(owed, False)] += 1
+    assert explorer._owed_failure() is None
+
+
+def test_a_run_marks_only_its_last_episode(monkeypatch):
+    from walle_asp.envs.mars.explore import Explorer
+
+    explorer = Explorer(load_world("default"), seed=0, steps=20)
+    marks = []
+    monkeypatch.setattr(Explorer, "run_episode", lambda self, episode, last=False: marks.append((episode, last)))
+    explorer.run(3)
+    assert marks == [(0, False), (1, False), (2, True)]
+
+
 def _dear_making() -> str:
     """The default world, but every make needs a furnace of eight coal beside the table (and coal
     is mined by hand)."""
@@ -181,6 +210,60 @@ def _staged_explorer(world="default", **stage_args):
     explorer.scene.reset()
     explorer.scene.observe(explorer.env)
     return explorer
+
+
+def test_a_frontier_walk_keeps_its_goal_until_it_is_seen_around():
+    explorer = _staged_explorer(ground="grass", radius=12, vitals=9)
+    edge = explorer.scene.frontier()
+    px, py = explorer.scene.pos
+    goal = max(edge[:20], key=lambda c: (abs(c[0] - px) + abs(c[1] - py), c))
+    explorer.frontier_goal = ("coal", goal)
+    before = abs(goal[0] - px) + abs(goal[1] - py)
+    explorer._explore_frontier("coal")
+    x, y = explorer.scene.pos
+    assert abs(goal[0] - x) + abs(goal[1] - y) < before, "walked toward the kept goal"
+    kept = explorer.frontier_goal
+    assert kept == ("coal", goal) or goal not in explorer.scene.frontier()
+    explorer._explore_frontier("diamond")
+    assert explorer.frontier_goal[0] == "diamond", "another search draws its own goal"
+
+
+def test_the_last_episode_puts_a_first_make_within_reach_before_a_vital_that_is_not_pressing():
+    from test_mars_support import put
+
+    from walle_asp.envs.mars.explore import THIRSTY
+
+    explorer = _staged_explorer(ground="grass", radius=6, vitals=9)
+    put(explorer.env, (0, 2), "water")
+    explorer.scene.observe(explorer.env)
+    inventory = explorer.env.player.inventory
+    inventory["drink"], inventory["wood"] = 4, 3  # a table and a pickaxe's wood, and a thirst to top up
+    assert explorer._campaign() == "make" and explorer._survival() == "drink(water)"
+    assert explorer._choose() == "drink(water)", "before the last episode, the vital comes first"
+    explorer.last = True
+    step = explorer._choose()
+    assert getattr(step, "then", step) == "place(table)", "the make's station, then the make"
+    inventory["drink"] = THIRSTY
+    assert explorer._choose() == "drink(water)", "a pressing vital still comes first"
+
+
+def test_the_last_episode_spends_no_choice_on_probes_while_no_make_was_seen_to_succeed(monkeypatch):
+    from walle_asp.envs.mars.explore import Explorer
+
+    explorer = _staged_explorer(ground="grass", radius=6, vitals=9)
+    calls = []
+    for name in ("_experiment", "_probe", "_dig"):
+        monkeypatch.setattr(Explorer, name, lambda self, *a, _n=name: calls.append(_n))
+    explorer.last = True
+    for _ in range(5):
+        explorer._choose()
+    assert calls == []
+    for action in ("make(wood_pickaxe)", "place(table)"):
+        explorer.seen[(action, True)] += 1
+        explorer.seen[(action, False)] += 1  # nor is any failure owed
+    for _ in range(20):
+        explorer._choose()
+    assert calls, "once a make and a place were seen to succeed, probes come back"
 
 
 def test_at_dusk_the_explorer_walks_to_where_it_can_dig_in_and_waits():
@@ -300,6 +383,23 @@ def test_probes_never_go_for_an_arrow_in_flight():
     explorer.rng.choices = lambda actions, weights: offered.extend(actions) or [actions[0]]
     explorer._probe()
     assert "attack(cow)" in offered and not [a for a in offered if "arrow" in a]
+
+
+def test_probes_walk_to_materials_and_plants_never_chase_a_creature():
+    from test_mars_support import spawn
+
+    explorer = _staged_explorer(ground="grass", radius=6, vitals=9)
+    for kind, offset in (("cow", (0, 2)), ("zombie", (2, 0))):
+        spawn(explorer.env, kind, offset)
+    explorer.scene.observe(explorer.env)
+    assert {"cow", "zombie"} <= explorer._reachable()
+    offered = []
+    explorer.rng.choices = lambda actions, weights: offered.extend(actions) or [actions[0]]
+    explorer._probe()
+    walks = {a for a in offered if a.startswith("go_to(")}
+    assert {"go_to(grass)", "go_to(plant)"} <= walks
+    assert not walks & {"go_to(cow)", "go_to(zombie)", "go_to(skeleton)"}
+    assert {"attack(cow)", "eat(cow)", "attack(zombie)"} <= set(offered), "creatures are still fought and eaten"
 
 
 def test_before_a_second_station_is_placed_each_make_that_needs_both_is_tried_without_it():

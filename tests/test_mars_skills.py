@@ -273,6 +273,46 @@ def test_go_to_fights_aside_a_creature_that_alone_blocks_the_way():
     assert "facing(table)" in t.after
 
 
+def test_go_to_waits_out_a_creature_it_may_not_fight_that_alone_blocks_the_way():
+    from walle_asp.envs.mars.skills import CREATURE_WAITS, MAX_WAITS
+
+    env, skills = _skills("survival", ground="sand", radius=5, vitals=9)  # eating a skeleton there costs health
+    for offset in ((-1, 0), (0, -1), (0, 1), (1, -1), (1, 1), (2, -1), (2, 1)):
+        put(env, offset, "stone")
+    put(env, (3, 0), "table")
+    skills.scene.observe(env)
+    skeleton = spawn(env, "skeleton", (1, 0))
+    assert skills._blocker("table") is None
+    updates = []
+
+    def linger():  # stands in the corridor, then wanders off past the first waits
+        updates.append(env.step_count)
+        if len(updates) == MAX_WAITS + 4:
+            env.engine.world.remove(skeleton)
+
+    skeleton.update = linger
+    t = skills.run("go_to(table)").transition
+    assert t.success, t.feedback
+    assert "facing(table)" in t.after
+    assert MAX_WAITS + 4 <= len(updates) < CREATURE_WAITS + 4
+
+
+def test_go_to_gives_up_on_a_creature_that_never_moves_off():
+    from walle_asp.envs.mars.skills import CREATURE_WAITS
+
+    env, skills = _skills("survival", ground="sand", radius=5, vitals=9)
+    for offset in ((-1, 0), (0, -1), (0, 1), (1, -1), (1, 1), (2, -1), (2, 1)):
+        put(env, offset, "stone")
+    put(env, (3, 0), "table")
+    skills.scene.observe(env)
+    skeleton = spawn(env, "skeleton", (1, 0))
+    skeleton.update = lambda: None
+    result = skills.run("go_to(table)")
+    assert not result.transition.success
+    assert result.transition.feedback == f"go_to(table): no path left after {result.steps} moves"
+    assert CREATURE_WAITS <= result.steps <= CREATURE_WAITS + 1 and result.transition.stochastic  # one bump first
+
+
 def test_shelter_and_navigation_leave_be_a_creature_whose_killing_hurts_and_that_does_not():
     env, skills = _skills("survival", vitals=9)  # skeletons there neither shoot nor bite; eating one costs health
     spawn(env, "skeleton", (1, 0))

@@ -1,17 +1,21 @@
 """An informative exploration policy: transitions for learning a world's rules.
 
-Each episode interleaves five kinds of choice, all drawn from a seeded generator:
+Each episode interleaves six kinds of choice, all drawn from a seeded generator:
 
 * **goals**: a place, make or collect achievement, pursued through the world's tech tree
   (which material yields a missing item, which station must be near), so that actions are also
   seen to *succeed*; progress toward a goal is itself recorded (collect, go_to, place, make);
-* **probes**: a random action of a random kind (make, place, collect, drink, go_to, attack, eat,
-  sleep) in whatever state the player is in, favouring the action terms seen least, so that
-  actions are seen to *fail* where they should;
+* **probes**: a random action of a random kind (make, place, collect, drink, go_to a material or a
+  plant, attack, eat, sleep) in whatever state the player is in, favouring the action terms seen
+  least, so that actions are seen to *fail* where they should;
 * **survival**: drink, eat or sleep when a vital runs low, with sources the world says help; at
   dusk, a walk to where the shelter can dig in;
 * **experiments**: a collect whose outcome with the tools now held what was seen leaves open
   (see ``Explorer._open``), tried while it is near, and farther afield before a tool is made.
+* **the last episode's dues**: in the run's last episode, a place or make the run has never seen
+  fail is tried where the world's rules say it fails (one step); while no make (or place) was seen
+  to succeed, every choice not spent on survival pursues one, and one within CLOSE steps comes
+  before topping up a vital that is not pressing;
 * **tunnels**: a few per episode, mining through stone to a material seen but out of reach whose
   collect or drink no episode has tried (lava and diamonds lie inside mountains), then trying it.
 
@@ -20,7 +24,9 @@ item, which materials kill or hurt when walked on, which it then avoids); the re
 facts, actions and outcomes. Its go_to beliefs start as common sense and learn from its moves
 (a material entered is walkable, one that refuses a move is not). ``steps`` bounds the primitive
 steps of each episode; steps spent uncovering the map (walking to the edge of the seen map when
-a goal needs something not yet seen, or wandering) are not recorded. The same
+a goal needs something not yet seen, or wandering) are not recorded; a walk to the edge keeps
+its goal until it is reached or seen around, and a search for a material picks the edge cell
+nearest by the walk there and its distance to what the material lies next to. The same
 arguments give the same transitions: every draw comes from the seed, never from the clock.
 """
 
@@ -97,6 +103,9 @@ NOVEL_OUTCOME = 4.0
 """A probe whose outcome here, by the world's rules, is one the run has not yet recorded for that
 action weighs this many times more (so that a drink seen only to succeed is also tried without
 what it needs, and a collect seen only to fail is tried once the tool is held)."""
+CLOSE = 30
+"""Estimated steps within which the run's last episode puts a first make (or place) before a vital
+that is not pressing (see Explorer._close_to_a_first_success)."""
 SWORDS = ("wood_sword", "stone_sword", "iron_sword")
 EVADE = "evade"
 WAIT = "wait"
@@ -164,6 +173,7 @@ class Explorer:
         # per make done holding its items: the stations near it (see _short_of_a_station)
         self.made_near: set[tuple[str, frozenset[str]]] = set()
         self.transitions: list[Transition] = []
+        self.last = False
         self.can_exist = _can_exist(world)
         self.habitats = _habitats(world)
         # darkness spawns zombies: when they can hurt, the night is waited out in a shelter
@@ -174,15 +184,18 @@ class Explorer:
 
     def run(self, episodes: int) -> list[Transition]:
         for episode in range(episodes):
-            self.run_episode(episode)
+            self.run_episode(episode, last=episode == episodes - 1)
         return self.transitions
 
     # ------------------------------------------------------------------ one episode
 
-    def run_episode(self, episode: int) -> list[Transition]:
-        """Run one episode (seeded by the run seed and ``episode``); return its transitions."""
+    def run_episode(self, episode: int, last: bool = False) -> list[Transition]:
+        """Run one episode (seeded by the run seed and ``episode``); return its transitions.
+        ``last``: the run's last episode, which owes what the run has not yet shown (see
+        _owed_failure)."""
         start = len(self.transitions)
         self._begin(episode)
+        self.last = last
         idle = 0
         while not self.env.done and self.left() > RESERVE:
             used = self.used
@@ -210,6 +223,7 @@ class Explorer:
         self.digs = 0
         self._dist_key = None
         self.queued: tuple[str, tuple[str, ...], list[str]] | None = None
+        self.frontier_goal: tuple[str | None, tuple[int, int]] | None = None
 
     def _act(self) -> None:
         action = self._choose()
@@ -425,17 +439,23 @@ class Explorer:
         """Walk (unrecorded) toward a cell at the edge of the seen map: when seeking a material,
         one near what it lies next to (if any such is seen), else one along the episode's heading
         (turned when nothing lies ahead), so that the walk uncovers new ground."""
-        frontier = self.scene.frontier()[:FRONTIER_POOL]
+        edge = self.scene.frontier()
+        frontier = edge[:FRONTIER_POOL]
         if not frontier:
             self._wander()
             return
-        around = self.habitats.get(seek, frozenset()) if seek else frozenset()
-        spots = np.argwhere(self.scene.seen & np.isin(self.scene.material, self._ids(sorted(around)))) if around else ()
-        if len(spots):
-            ranked = sorted(frontier, key=lambda c: (int(np.abs(spots - np.array(c)).sum(axis=1).min()), c))
+        if self.frontier_goal is not None and self.frontier_goal[0] == seek and self.frontier_goal[1] in edge:
+            cell = self.frontier_goal[1]  # kept until it is reached or seen around: no walking to and fro
         else:
-            ranked = self._ahead(frontier)
-        cell = self.rng.choice(ranked[:3])
+            around = self.habitats.get(seek, frozenset()) if seek else frozenset()
+            spots = np.argwhere(self.scene.seen & np.isin(self.scene.material, self._ids(sorted(around)))) if around else ()
+            if len(spots):
+                dist = self._distances()
+                ranked = sorted(frontier, key=lambda c: (int(np.abs(spots - np.array(c)).sum(axis=1).min()) + int(dist[c]), c))
+            else:
+                ranked = self._ahead(frontier)
+            cell = self.rng.choice(ranked[:3])
+            self.frontier_goal = (seek, cell)
         for direction in (self.scene.path_to(cell) or ())[:FRONTIER_STEPS]:
             if self.env.done or self.left() <= RESERVE or not self._safe_move(direction):
                 break
@@ -481,9 +501,19 @@ class Explorer:
     # ------------------------------------------------------------------ choosing
 
     def _choose(self) -> str | Walk | None:
+        close = self._close_to_a_first_success()
+        if close is not None:
+            return close
         urgent = self._survival()
         if urgent is not None:
             return urgent
+        owed = self._owed_failure()
+        if owed is not None:
+            return owed
+        if self.last and self._campaign() is not None:
+            action = self._pursue()  # the run's last chance to see a make (or a place) succeed
+            if action is not None:
+                return action
         queued = self._queued_trial()
         if queued is not None:
             return queued
@@ -689,7 +719,7 @@ class Explorer:
         for material in MATERIALS:
             weight = 0.9 if material in reachable else (0.15 if material in known else 0.05)
             options.append((self._collect_action(material), weight))
-        for target in MATERIALS + tuple(CREATURES) + ("plant", "ripe_plant"):
+        for target in MATERIALS + ("plant", "ripe_plant"):  # not a creature: a chase ends where it walks
             options.append((f"go_to({target})", 0.12 if target in reachable else 0.04))
         for kind in seen_kinds:
             if kind in CREATURES and kind in reachable:
@@ -912,6 +942,37 @@ class Explorer:
     def _holds_for(self, tool: str) -> bool:
         rule = self.world.make.get(tool)
         return rule is not None and all(self._have(i) >= n for i, n in rule.uses.items())
+
+    def _close_to_a_first_success(self) -> str | Walk | None:
+        """In the run's last episode, the next step toward a make (or a place) the run has never
+        seen succeed, before topping up a vital, when it is within CLOSE steps and nothing is
+        pressing (no threat near, health above WEAK, drink above THIRSTY, daylight)."""
+        campaign = self._campaign() if self.last else None
+        if campaign is None:
+            return None
+        inv = self.env.player.inventory
+        if inv["health"] <= WEAK or inv["drink"] <= THIRSTY or self.env.engine.daylight < NIGHT_BELOW or self._threats_close():
+            return None
+        best = self._cheapest(campaign)
+        if best is None or best.cost > CLOSE:
+            return None
+        action = self._pursue()
+        return None if action is None or _exploring(action) else action
+
+    def _owed_failure(self) -> str | None:
+        """In the run's last episode, a place or make that fails here by the world's rules, when
+        the run has recorded no failure of that kind yet (one step; what an action needs is seen
+        in its failures, and a run with none would show nothing of it)."""
+        if not self.last:
+            return None
+        for kind, targets in (("place", PLACEABLE), ("make", MAKEABLE)):
+            if any(not ok and a.startswith(f"{kind}(") for (a, ok) in self.seen):
+                continue
+            for target in targets:
+                action = f"{kind}({target})"
+                if self._expected(action) is False and self._affordable(action):
+                    return action
+        return None
 
     def _queued_trial(self) -> str | None:
         """The next make queued by _short_of_a_station, while only its ``anchors`` are near."""

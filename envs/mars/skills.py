@@ -70,6 +70,9 @@ BUILD_REPLANS = 4
 MAX_WAITS = 8
 MAX_PUSHES = 2
 """Creatures a navigation fights aside when they stand in its way and will not move."""
+CREATURE_WAITS = 30
+"""Waits in all before a navigation that only creatures stand in the way of gives up, when they
+cannot be fought aside (a cow whose eating hurts wanders off in its own time)."""
 CREATURES = ("cow", "zombie", "skeleton")
 OPPOSITE = {"left": "right", "right": "left", "up": "down", "down": "up"}
 EATABLE_TARGETS = CREATURES + ("plant",)
@@ -743,7 +746,7 @@ class Skills:
         if plan is None:
             reason = "nothing of that kind is known" if target not in self.scene.known else "not reachable over the map seen so far"
             return _Nav(False, reason, False)
-        limit = min(self._left() - keep, 3 * len(plan.moves) + 20)
+        budget, limit = self._left() - keep, 3 * len(plan.moves) + 20
         used = waits = pushes = 0
         health = self.env.player.health
         while True:
@@ -753,7 +756,7 @@ class Skills:
                 return _Nav(True, f"reached in {used} moves", False)
             if self.env.done:
                 return _Nav(False, "the episode ended", True)
-            if used >= limit:
+            if used >= budget or used - waits >= limit:  # waiting on creatures is bounded apart
                 return _Nav(False, f"gave up after {used} moves", True)
             if plan is None or not plan.moves:
                 if waits < MAX_WAITS and self.scene.visible:
@@ -768,6 +771,12 @@ class Skills:
                     start = self.env.step_count
                     self._fight(blocker)  # it would not move: fight it aside
                     used += self.env.step_count - start
+                    plan = self.scene.plan(target)
+                    continue
+                if waits < CREATURE_WAITS and self.scene.visible and self.scene.plan_through_creatures(target) is not None:
+                    self.primitive("noop")
+                    used += 1
+                    waits += 1
                     plan = self.scene.plan(target)
                     continue
                 return _Nav(False, f"no path left after {used} moves", True)
