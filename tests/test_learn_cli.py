@@ -99,3 +99,14 @@ def test_learn_with_an_llm_prior_and_proposer(cli, tmp_path):
 def test_llm_prior_needs_a_model(cli, tmp_path):
     code, _, err = cli("learn", "--world", "default", "--llm-prior", "--out", tmp_path / "r.lp", "--no-progress")
     assert code == 2 and "--llm-prior needs --llm MODEL" in err
+
+
+def test_learning_a_world_learns_from_what_explore_records_with_the_same_arguments():
+    from walle_asp.envs.mars.explore import explore
+    from walle_asp.envs.mars.world import load_world
+    from walle_asp.learning import learn_world
+
+    result = learn_world("task", episodes=2, steps=80, seed=3)
+    explored = explore(load_world("task"), episodes=2, steps=80, seed=3)
+    assert [t.id for t in result.buffer] == [t.id for t in explored]
+    assert list(result.buffer) == explored, "the rule file's header names that explore command as its source"

@@ -59,7 +59,7 @@ def learn_world(
     def batches():
         for episode in range(episodes):
             start = len(explorer.transitions)
-            explorer.run_episode(episode)
+            explorer.run_episode(episode, last=episode == episodes - 1)  # as explore runs them
             batch = explorer.transitions[start:]
             if on_episode:
                 on_episode(episode, batch)
