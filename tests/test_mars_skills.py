@@ -259,12 +259,17 @@ def test_a_cautious_go_to_faces_ground_never_seen_to_refuse_a_move_by_walking_up
     assert skills.scene.plan("tree").moves == ("up",), "ground known to refuse a move is faced by bumping into it"
 
 
-def test_go_to_fights_aside_a_creature_that_alone_blocks_the_way():
-    env, skills = _skills(ground="sand", radius=5, vitals=9)
+def _corridor_to_a_table(env, skills) -> None:
+    """Stone all round but for a corridor two cells long to the right, a table at its end."""
     for offset in ((-1, 0), (0, -1), (0, 1), (1, -1), (1, 1), (2, -1), (2, 1)):
         put(env, offset, "stone")
     put(env, (3, 0), "table")
     skills.scene.observe(env)
+
+
+def test_go_to_fights_aside_a_creature_that_alone_blocks_the_way():
+    env, skills = _skills(ground="sand", radius=5, vitals=9)
+    _corridor_to_a_table(env, skills)
     assert skills.state().count("reachable(table)") == 1
     zombie = spawn(env, "zombie", (1, 0))  # steps in once the way was planned: it will not move off
     t = skills.run("go_to(table)").transition
@@ -277,10 +282,7 @@ def test_go_to_waits_out_a_creature_it_may_not_fight_that_alone_blocks_the_way()
     from walle_asp.envs.mars.skills import CREATURE_WAITS, MAX_WAITS
 
     env, skills = _skills("survival", ground="sand", radius=5, vitals=9)  # eating a skeleton there costs health
-    for offset in ((-1, 0), (0, -1), (0, 1), (1, -1), (1, 1), (2, -1), (2, 1)):
-        put(env, offset, "stone")
-    put(env, (3, 0), "table")
-    skills.scene.observe(env)
+    _corridor_to_a_table(env, skills)
     skeleton = spawn(env, "skeleton", (1, 0))
     assert skills._blocker("table") is None
     updates = []
@@ -301,10 +303,7 @@ def test_go_to_gives_up_on_a_creature_that_never_moves_off():
     from walle_asp.envs.mars.skills import CREATURE_WAITS
 
     env, skills = _skills("survival", ground="sand", radius=5, vitals=9)
-    for offset in ((-1, 0), (0, -1), (0, 1), (1, -1), (1, 1), (2, -1), (2, 1)):
-        put(env, offset, "stone")
-    put(env, (3, 0), "table")
-    skills.scene.observe(env)
+    _corridor_to_a_table(env, skills)
     skeleton = spawn(env, "skeleton", (1, 0))
     skeleton.update = lambda: None
     result = skills.run("go_to(table)")

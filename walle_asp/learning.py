@@ -57,10 +57,7 @@ def learn_world(
     explorer = Explorer(loaded, seed=seed, steps=steps)
 
     def batches():
-        for episode in range(episodes):
-            start = len(explorer.transitions)
-            explorer.run_episode(episode, last=episode == episodes - 1)  # as explore runs them
-            batch = explorer.transitions[start:]
+        for episode, batch in enumerate(explorer.episodes(episodes)):  # as explore runs them
             if on_episode:
                 on_episode(episode, batch)
             yield batch

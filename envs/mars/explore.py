@@ -36,6 +36,7 @@ import heapq
 import logging
 import random
 from collections import Counter
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -183,9 +184,15 @@ class Explorer:
             or zombie.shoots)
 
     def run(self, episodes: int) -> list[Transition]:
-        for episode in range(episodes):
-            self.run_episode(episode, last=episode == episodes - 1)
+        for _ in self.episodes(episodes):
+            pass
         return self.transitions
+
+    def episodes(self, count: int) -> Iterator[list[Transition]]:
+        """Run ``count`` episodes one at a time, the last one marked (see run_episode), yielding
+        each one's transitions."""
+        for episode in range(count):
+            yield self.run_episode(episode, last=episode == count - 1)
 
     # ------------------------------------------------------------------ one episode
 
