@@ -4,7 +4,10 @@ For each world: ``learn_world`` (exploration + alignment, timed end to end), the
 another seed, then ``check`` of the learnt file and of the common-sense prior on those fresh
 transitions. Printed per world: learning seconds, failure-prediction accuracy overall and on
 deterministic transitions, the cover rate (of the deterministic transitions the prior mispredicts,
-the share the learnt rules predict right) and the rules that contradict a fresh transition.
+the share the learnt rules predict right), the rules that contradict a fresh transition, and
+whether the world meets issue 5's bar: accuracy >= 0.99 and cover rate >= 0.95, both over
+deterministic transitions (thresholds are, see DESIGN.md's metrics: an outcome the world draws at
+random cannot be predicted from the state), and no contradicting rule.
 
     python benchmarks/learn.py [--worlds all|NAME,PATH,...] [--episodes 5] [--seed 1] [--test-seed 99] [--json]
 """
@@ -25,6 +28,16 @@ from walle_asp.envs.mars.explore import explore  # noqa: E402
 from walle_asp.envs.mars.world import PRESETS  # noqa: E402
 from walle_asp.learning import default_prior, learn_world  # noqa: E402
 
+BAR_ACCURACY = 0.99
+BAR_COVER = 0.95
+
+
+def at_bar(row: dict) -> bool:
+    """Issue 5's bar for one world: deterministic accuracy and cover rate (when the prior
+    mispredicts anything) at their thresholds, and no learnt or kept rule contradicted."""
+    cover = row["cover_rate"]
+    return (row["accuracy_deterministic"] or 0.0) >= BAR_ACCURACY and (cover is None or cover >= BAR_COVER) and not row["contradicting"]
+
 
 def measure(world: str, episodes: int, seed: int, test_seed: int, steps: int, test_steps: int) -> dict:
     prior = default_prior()
@@ -35,7 +48,7 @@ def measure(world: str, episodes: int, seed: int, test_seed: int, steps: int, te
     learnt = check([result.ruleset], fresh, explain=False)
     common = check([prior], fresh, explain=False)
     rate, n = cover_rate(common, learnt, fresh)
-    return {
+    row = {
         "world": world,
         "learn_seconds": round(seconds, 2),
         "train_transitions": len(result.buffer),
@@ -48,6 +61,8 @@ def measure(world: str, episodes: int, seed: int, test_seed: int, steps: int, te
         "contradicting": [r.id for r in learnt.rules if r.contradicts],
         "rules": sum(1 for r in result.ruleset.rules if r.kind != "aux"),
     }
+    row["at_bar"] = at_bar(row)
+    return row
 
 
 def main(argv=None) -> int:
@@ -65,11 +80,12 @@ def main(argv=None) -> int:
     if a.json:
         print(json.dumps(rows, indent=2))
         return 0
-    print("| world | learn s | train / test transitions | accuracy | deterministic | cover rate (n) | contradicting |")
-    print("|---|---:|---:|---:|---:|---:|---|")
+    print("| world | learn s | train / test transitions | accuracy | deterministic | cover rate (n) | contradicting | at bar |")
+    print("|---|---:|---:|---:|---:|---:|---|---|")
     for r in rows:
         cover = "n/a" if r["cover_rate"] is None else f"{r['cover_rate']:.3f}"
-        print(f"| {Path(r['world']).stem} | {r['learn_seconds']:.1f} | {r['train_transitions']} / {r['test_transitions']} | {r['accuracy']:.4f} | {r['accuracy_deterministic']:.4f} | {cover} ({r['prior_mispredicted']}) | {', '.join(r['contradicting']) or '-'} |")
+        print(f"| {Path(r['world']).stem} | {r['learn_seconds']:.1f} | {r['train_transitions']} / {r['test_transitions']} | {r['accuracy']:.4f} | {r['accuracy_deterministic']:.4f} | {cover} ({r['prior_mispredicted']}) | {', '.join(r['contradicting']) or '-'} | {'yes' if r['at_bar'] else 'no'} |")
+    print(f"\nat the bar: {sum(r['at_bar'] for r in rows)} of {len(rows)} worlds (deterministic accuracy >= {BAR_ACCURACY}, cover rate >= {BAR_COVER}, no contradicting rule)")
     return 0
 
 

@@ -224,3 +224,15 @@ def test_the_gate_judges_each_candidate_clause_once_and_keeps_its_verdict(monkey
     other = Proposal(Rule(id="r_other", clause="fails(r_other,T) :- occurs(T,sleep), holds(T,night)."), 2, 1)
     assert align_module._gate([good, other], verdicts) == [good, other]
     assert gated[first:] == [other.rule.clause + "\n"], "only the new clause is gated"
+
+
+def test_the_aligner_suspects_the_tools_the_prior_names_for_each_kind_of_action():
+    from walle_asp.align import named_requirements
+    from walle_asp.learning import default_prior
+
+    named = named_requirements(default_prior())
+    assert named["collect"] == ("iron_pickaxe", "stone_pickaxe", "wood_pickaxe")
+    assert "wood" in named["place"] and "iron_sword" not in named.get("collect", ())
+    assert Aligner(default_prior()).config.bias.suspect_tools == named
+    given = AlignConfig(bias=AlignConfig().bias.model_copy(update={"suspect_tools": {"collect": ("iron_sword",)}}))
+    assert Aligner(default_prior(), given).config.bias.suspect_tools == {"collect": ("iron_sword",)}

@@ -411,3 +411,19 @@ def test_the_time_of_day_weighs_more_as_a_cause_than_a_station_missing():
         T(6, day + ["near(furnace)", "night"], sword, True, ["has(wood,2)", "near(table)", "near(furnace)", "night", "has(wood_sword,1)"]),
     ]
     _assert_lighter(seen, sword, "r_make_wood_sword_no_near_furnace", "r_make_wood_sword_no_night")
+
+
+def test_of_the_tools_an_action_never_seen_to_work_lacked_the_kind_the_prior_names_is_suspected():
+    # w810: grass needs an iron pickaxe; training never held either iron tool, so "it fails until an
+    # iron pickaxe or an iron sword is held" fits the data, and a fresh episode with the sword alone
+    # fails; mining needs pickaxes, as the prior's requirement rules say
+    grass = [T(i, ["has(wood_pickaxe,1)", "has(stone_pickaxe,1)", "has(wood_sword,1)"], "collect(grass)", False) for i in range(1, 4)]
+    stone = T(5, ["has(wood,1)", "has(stone,1)", "near(table)"], "make(stone_pickaxe)", True, ["has(stone_pickaxe,1)", "near(table)"])
+    tried = [T(6, ["has(wood,1)", "near(table)"], "make(iron_pickaxe)", False), T(7, ["has(wood,1)", "near(table)"], "make(iron_sword)", False)]
+    seen = grass + [MAKE_PICKAXE, stone] + tried
+    assert ids(failure_candidates(seen, actions=["collect(grass)"])) == ["r_collect_grass_lacks_iron_pickaxe_1_lacks_iron_sword_1"]
+    named = ModeBias(suspect_tools={"collect": ("wood_pickaxe", "stone_pickaxe", "iron_pickaxe")})
+    assert ids(failure_candidates(seen, named, actions=["collect(grass)"])) == ["r_collect_grass_lacks_iron_pickaxe_1"]
+    # no named tool missing at every failure: every missing tool is still a suspect
+    armed = [t.model_copy(update={"before": t.before + ("has(iron_pickaxe,1)",)}) for t in grass]
+    assert ids(failure_candidates(armed + [MAKE_PICKAXE, stone] + tried, named, actions=["collect(grass)"])) == ["r_collect_grass_lacks_iron_sword_1"]

@@ -21,7 +21,7 @@ import logging
 import re
 import time
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from pydantic import BaseModel, ConfigDict
 
@@ -182,6 +182,18 @@ _NEEDS = re.compile(r"^fails\(r_[a-z0-9_]+,T\) :- occurs\(T,(?P<action>[a-z_]+\(
 _EFFECT_KEY = re.compile(r"^(?:effect|may)\(r_[a-z0-9_]+,T,(?P<effect>.+)\) :- occurs\(T,(?P<action>[^)]*\)?)\)")
 
 
+def named_requirements(prior: RuleSet) -> dict[str, tuple[str, ...]]:
+    """Per action kind, the items the prior's requirement rules ("collecting iron needs a stone
+    pickaxe") name: what the inducer suspects first of the tools an action never seen to work
+    lacked (see ``ModeBias.suspect_tools``)."""
+    named: dict[str, set[str]] = {}
+    for rule in prior.rules:
+        match = _NEEDS.match(rule.clause) if rule.kind == "fail" else None
+        if match:
+            named.setdefault(match["action"].split("(", 1)[0], set()).add(match["item"])
+    return {kind: tuple(sorted(items)) for kind, items in sorted(named.items())}
+
+
 def _entailed_needs(rules: Sequence[Rule]) -> list[tuple[Rule, str]]:
     """What a certain cost entails: an action that always uses K of an item fails with fewer (a
     furnace of four iron is not placed with three), where no rule already says so. Each requirement
@@ -236,6 +248,8 @@ class Aligner:
     def __init__(self, prior: RuleSet, config: AlignConfig | None = None, header: RuleFileHeader | None = None):
         self.prior = prior
         self.config = config or AlignConfig()
+        if not self.config.bias.suspect_tools:
+            self.config = replace(self.config, bias=self.config.bias.model_copy(update={"suspect_tools": named_requirements(prior)}))
         self.header = header or RuleFileHeader(learner="walle-asp symbolic")
         self.buffer: list[Transition] = []
         self.model = RuleSet(header=self.header, rules=prior.rules)

@@ -294,12 +294,15 @@ def _enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items,
     return found
 
 
-def _missing_tools(views, fail_idx, fail_mask, roles: ItemRoles, bias: ModeBias) -> list[tuple[tuple[Literal, ...], int, bool]]:
+def _missing_tools(views, fail_idx, fail_mask, roles: ItemRoles, bias: ModeBias, kind: str) -> list[tuple[tuple[Literal, ...], int, bool]]:
     """An action never seen to succeed: the tools missing at every failure, as one conjunction of
-    suspects (it fails until one of them is held). Only once every tool has been held at some
-    failure (none missing at all) is it condemned outright ("always fails"): until then it may be a
-    tool the player never brought."""
+    suspects (it fails until one of them is held); of those, the ones the bias names for the
+    action's ``kind`` when any is missing (grass that needs an iron tool: the pickaxe, not the
+    sword). Only once every tool has been held at some failure (none missing at all) is it
+    condemned outright ("always fails"): until then it may be a tool the player never brought."""
     missing = [Literal("lacks", tool, 1) for tool in sorted(roles.tools) if all(views[i].counts.get(tool, 0) < 1 for i in fail_idx)]
+    named = [lit for lit in missing if lit.subject in bias.suspect_tools.get(kind, ())]
+    missing = named or missing
     return [(tuple(missing[: bias.max_specific_literals]), fail_mask, True)] if missing else []
 
 
@@ -335,7 +338,7 @@ def failure_candidates(
         maker = name in roles.makers
         enumerate_bodies = True
         if ok_mask == 0:
-            found = _missing_tools(views, [idx[p] for p in fail_pos], fail_mask, roles, bias)
+            found = _missing_tools(views, [idx[p] for p in fail_pos], fail_mask, roles, bias, name)
             if not found and len(fail_pos) >= bias.min_unexplained:
                 found.append(((), fail_mask, False))
             else:
