@@ -427,3 +427,17 @@ def test_of_the_tools_an_action_never_seen_to_work_lacked_the_kind_the_prior_nam
     # no named tool missing at every failure: every missing tool is still a suspect
     armed = [t.model_copy(update={"before": t.before + ("has(iron_pickaxe,1)",)}) for t in grass]
     assert ids(failure_candidates(armed + [MAKE_PICKAXE, stone] + tried, named, actions=["collect(grass)"])) == ["r_collect_grass_lacks_iron_sword_1"]
+
+
+def test_a_mode_bias_file_names_the_suspect_tools_per_kind_and_a_bad_entry_names_its_key(tmp_path):
+    import pytest
+
+    from walle_asp.errors import BadInputError
+
+    good = tmp_path / "modes.yaml"
+    good.write_text("suspect_tools:\n  collect: [iron_pickaxe, stone_pickaxe]\n")
+    assert ModeBias.from_file(good).suspect_tools == {"collect": ("iron_pickaxe", "stone_pickaxe")}
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("suspect_tools:\n  collect: 3\n")
+    with pytest.raises(BadInputError, match=r"bad.yaml: key 'suspect_tools.collect'"):
+        ModeBias.from_file(bad)
