@@ -236,3 +236,5 @@ def test_the_aligner_suspects_the_tools_the_prior_names_for_each_kind_of_action(
     assert Aligner(default_prior()).config.bias.suspect_tools == named
     given = AlignConfig(bias=AlignConfig().bias.model_copy(update={"suspect_tools": {"collect": ("iron_sword",)}}))
     assert Aligner(default_prior(), given).config.bias.suspect_tools == {"collect": ("iron_sword",)}
+    none = AlignConfig(bias=AlignConfig().bias.model_copy(update={"suspect_tools": {}}))
+    assert Aligner(default_prior(), none).config.bias.suspect_tools == {}, "{} names no tools: every missing one is suspected"

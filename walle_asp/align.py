@@ -248,7 +248,7 @@ class Aligner:
     def __init__(self, prior: RuleSet, config: AlignConfig | None = None, header: RuleFileHeader | None = None):
         self.prior = prior
         self.config = config or AlignConfig()
-        if not self.config.bias.suspect_tools:
+        if self.config.bias.suspect_tools is None:
             self.config = replace(self.config, bias=self.config.bias.model_copy(update={"suspect_tools": named_requirements(prior)}))
         self.header = header or RuleFileHeader(learner="walle-asp symbolic")
         self.buffer: list[Transition] = []

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, ValidationError
 
 from ..errors import BadInputError
 from ..records import Transition
@@ -63,12 +63,12 @@ class ModeBias(BaseModel):
     """Actions that put their argument down near the player: what a missing-nearby literal is
     likeliest to be about (see failures._weight)."""
     max_candidates_per_action: int = 60
-    suspect_tools: dict[str, tuple[str, ...]] = Field(default_factory=dict)
+    suspect_tools: dict[str, tuple[str, ...]] | None = None
     """Per action kind (``collect``), the tools its requirements are about, as the prior knows them
     (mining needs pickaxes): of the tools missing at every failure of an action of that kind never
     seen to work, only these are suspected, when any of them is missing (see
-    ``failures._missing_tools``). Empty: every missing tool is a suspect. The aligner fills it from
-    the prior's rules when it is not given."""
+    ``failures._missing_tools``). A kind not named: every missing tool is a suspect. None (not
+    given): the aligner fills it from the prior's requirement rules; ``{}`` names none."""
 
     @classmethod
     def from_file(cls, path: str | Path) -> "ModeBias":
