@@ -441,3 +441,18 @@ def test_a_mode_bias_file_names_the_suspect_tools_per_kind_and_a_bad_entry_names
     bad.write_text("suspect_tools:\n  collect: 3\n")
     with pytest.raises(BadInputError, match=r"bad.yaml: key 'suspect_tools.collect'"):
         ModeBias.from_file(bad)
+
+
+def test_asking_for_more_than_every_success_used_weighs_more_than_a_station_missing():
+    # terrain_task: a stone sword needs a furnace besides the table and uses one stone; its one
+    # success held five, so "fails with fewer than five stone" explained the failures as well as
+    # "no furnace near", and a fresh sword made with one stone contradicted it
+    sword = "make(stone_sword)"
+    seen = [
+        T(1, ["has(stone,4)", "facing(grass)"], "place(furnace)", True, ["facing(furnace)"]),
+        T(2, ["has(wood,5)", "has(stone,1)", "near(table)"], sword, False),
+        T(3, ["has(wood,2)", "has(stone,2)", "near(table)"], sword, False),
+        T(4, ["has(wood,2)", "has(stone,4)", "near(table)", "near(water)"], sword, False),
+        T(5, ["has(wood,1)", "has(stone,5)", "near(table)", "near(furnace)"], sword, True, ["has(stone,4)", "has(stone_sword,1)", "near(table)", "near(furnace)"]),
+    ]
+    _assert_lighter(seen, sword, "r_make_stone_sword_no_near_furnace", "r_make_stone_sword_lacks_stone_5")
