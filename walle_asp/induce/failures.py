@@ -304,8 +304,8 @@ def _missing_tools(views, fail_idx, fail_mask, roles: ItemRoles, bias: ModeBias,
     sword). Only once every tool has been held at some failure (none missing at all) is it
     condemned outright ("always fails"): until then it may be a tool the player never brought."""
     missing = [Literal("lacks", tool, 1) for tool in sorted(roles.tools) if all(views[i].counts.get(tool, 0) < 1 for i in fail_idx)]
-    named = [lit for lit in missing if lit.subject in (bias.suspect_tools or {}).get(kind, ())]
-    missing = named or missing
+    suspects = (bias.suspect_tools or {}).get(kind, ())
+    missing = [lit for lit in missing if lit.subject in suspects] or missing
     return [(tuple(missing[: bias.max_specific_literals]), fail_mask, True)] if missing else []
 
 
