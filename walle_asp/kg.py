@@ -151,6 +151,19 @@ def _fluent_constants(rulesets: Sequence[RuleSet], transitions: Sequence[Transit
     return items, materials
 
 
+def _probe_state(model, rich: list[str], action: str) -> list[str] | None:
+    """``rich``, or for an action that fails there only for what it must face (a ripe plant to
+    eat), ``rich`` facing that; None when it fails either way."""
+    judgement = model.check(rich, action)
+    if judgement.ok:
+        return rich
+    faced = [r.subject for r in judgement.missing if r.kind == "need" and r.subject.startswith("facing(")]
+    if len(faced) != 1:
+        return None
+    probe = [f for f in rich if not f.startswith("facing(")] + faced
+    return probe if model.check(probe, action).ok else None
+
+
 def build(rulesets: RuleSet | Sequence[RuleSet], transitions: Sequence[Transition] = (), *, actions: Iterable[str] = ()) -> KnowledgeGraph:
     """The knowledge graph of ``rulesets``, read off what their world model predicts.
 
@@ -177,10 +190,10 @@ def build(rulesets: RuleSet | Sequence[RuleSet], transitions: Sequence[Transitio
     kg = KnowledgeGraph()
     for action in universe:
         seen = by_action.get(action, ())
-        judgement = model.check(rich, action)
-        if not judgement.ok:
+        probe = _probe_state(model, rich, action)
+        if probe is None:
             continue
-        for rule_id, kind, effect in model.effects(rich, action):
+        for rule_id, kind, effect in model.effects(probe, action):
             match = re.fullmatch(r"(gained|lost)\(([a-z_][a-z0-9_]*),(-?\d+)\)", effect)
             if not match or int(match.group(3)) <= 0:
                 continue
@@ -194,14 +207,14 @@ def build(rulesets: RuleSet | Sequence[RuleSet], transitions: Sequence[Transitio
             if edge == "produces" and action.startswith(("collect(", "drink(")):
                 kg.add("collected_from", item, action.split("(", 1)[1][:-1], rule=rule_id, support=len(seen), transitions=seen)
         for item in sorted(items):
-            without = [f for f in rich if f != f"has({item},{PROBE_COUNT})"]
+            without = [f for f in probe if f != f"has({item},{PROBE_COUNT})"]
             lacking = model.check(without, action)
             if lacking.ok:
                 continue
             need = next((k for k in range(1, PROBE_COUNT + 1) if model.check(without + [f"has({item},{k})"], action).ok), PROBE_COUNT)
             kg.add("requires", action, item, rule=",".join(lacking.rules), support=len(seen), transitions=seen, amount=need)
         for material in sorted(materials):
-            without = [f for f in rich if f != f"near({material})"]
+            without = [f for f in probe if f != f"near({material})"]
             lacking = model.check(without, action)
             if not lacking.ok:
                 kg.add("needs_nearby", action, material, rule=",".join(lacking.rules), support=len(seen), transitions=seen)

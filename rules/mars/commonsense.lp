@@ -257,6 +257,9 @@ may(r_cs_drink_water_gives_drink,T,gained(drink,1)) :- occurs(T,drink(water)), n
 % r_cs_eat_cow_gives_food: eating a cow gives food
 may(r_cs_eat_cow_gives_food,T,gained(food,6)) :- occurs(T,eat(cow)), not failed(T).
 
+% r_cs_eat_plant_gives_food: eating a ripe plant gives food
+may(r_cs_eat_plant_gives_food,T,gained(food,4)) :- occurs(T,eat(plant)), not failed(T).
+
 % r_cs_place_furnace_faced: a placed furnace is what one faces (p 0.9)
 may(r_cs_place_furnace_faced,T,becomes(facing(furnace))) :- occurs(T,place(furnace)), not failed(T).
 

@@ -108,6 +108,9 @@ class MPC:
             return None
         if self.model is None or step.action.split("(")[0] not in ("collect", "drink", "eat", "attack"):
             return None
+        book = getattr(self.planner, "book", None)
+        if book is not None and step.action not in book.produces.get(item, {}):
+            return None  # a means to a producer (grass for the sapling of a plant to eat)
         changes = self._changes(facts, step.action)
         tentative = self._tentative()
         certain = any(sure and rule not in tentative for rule, *_, sure in changes)

@@ -28,6 +28,15 @@ SHELTER_STONES = 3
 """Stones kept for walling up a nook at night (the shelter skill); sleeping happens there."""
 MAX_DEPTH = 7
 MAX_COST = 10_000.0
+DISTRUST_AFTER = 3
+"""A producer believed in loses the planner's trust only once it was tried so often that it should
+have given its item this many times (a sapling at one grass in ten takes thirty tries, not five)."""
+WAIT = "noop"
+PLANT_GROUND = ("grass",)
+"""Crafter's ground for a sapling (a table or a furnace also goes on sand and path)."""
+RIPENING_WAIT = 10
+"""The cost of waiting by a plant in view that is not yet ripe (it ripens by itself; a plant
+remembered out of view is walked back to, it may have ripened since)."""
 
 
 @dataclass(frozen=True)
@@ -88,6 +97,7 @@ class Planner:
     asked: set[str] = field(default_factory=set)
     stock: dict[str, int] = field(default_factory=dict)
     """Items to hold at least so many of, besides the achievements' own needs (an experiment's)."""
+    _reach_only: bool = field(default=False, init=False, repr=False)
 
     def observe(self, action: str, success: bool, gained: Iterable[str]) -> None:
         """Count, per producer believed in, how often doing it gave the item: a producer that keeps
@@ -111,6 +121,7 @@ class Planner:
         view = View.of(self._facts)
         self._hurt = hurt
         self._blocked = set(blocked)
+        self._reach_only = False
         survival = self._survival(view)
         if survival is not None:
             return survival
@@ -154,12 +165,24 @@ class Planner:
             return Step("shelter", 1, "survive: the night")
         for vital in ("drink", "food"):
             if view.count(vital) <= self.low:
-                step = self._solve(view, f"have({vital},{view.count(vital) + 1})", frozenset(), 0)
+                step = self._in_reach(lambda: self._solve(view, f"have({vital},{view.count(vital) + 1})", frozenset(), 0))
                 if step is not None and step.action not in ("", EXPLORE):
                     return Step(step.action, step.cost, f"survive: {vital}")
         if view.count("energy") <= 1 and not view.has("night") and "sleep" not in self.book.impossible and "sleep" not in self._blocked:
             return Step("sleep", 1, "survive: energy")
         return None
+
+    def _in_reach(self, solve: Callable[[], Step | None]) -> Step | None:
+        """``solve()`` over the ways that need nothing not yet found (a vital running low is topped
+        up from what is in reach, however dear, before exploring for a cheaper source)."""
+        self._reach_only = True
+        try:
+            return solve()
+        finally:
+            self._reach_only = False
+
+    def _explore(self, cost: float, seek: str) -> Step | None:
+        return None if self._reach_only else Step(EXPLORE, cost, "", seek)
 
     # ------------------------------------------------------------------ backward chaining
 
@@ -191,7 +214,7 @@ class Planner:
         best = None
         for action, (amount, believed) in sorted(self.book.produces.get(item, {}).items()):
             p = self.chance(action, item, believed)
-            if p < believed / 3:
+            if p < believed / 3 and self.tries.get((action, item), (0, 0))[0] * believed >= DISTRUST_AFTER:
                 continue
             step = self._solve(view, f"do({action})", chain, depth + 1)
             if step is None:
@@ -208,7 +231,7 @@ class Planner:
         if view.has(f"reachable({station})") and f"go_to({station})" not in self._blocked:
             return Step(f"go_to({station})", 3, "")
         if station not in PLACEABLE:  # a material learnt to be needed nearby: found, not placed
-            return Step(EXPLORE, 25, "", station)
+            return self._explore(25, station)
         return self._solve(view, f"do(place({station}))", chain, depth + 1)
 
     def _drop_false_beliefs(self, view: View, action: str) -> None:
@@ -254,6 +277,16 @@ class Planner:
             return None
         return Step(first.action, total, "", first.seek) if first else Step("", total, "")
 
+    def _tend_plant(self, view: View, chain, depth) -> Step | None:
+        """Toward eating a plant when none in reach is ripe: a plant remembered out of view is
+        walked back to, one in view is waited for, and with none in reach a sapling is planted
+        (a plant grows back after it is eaten: one plant is food for good)."""
+        if view.has("reachable(plant)"):
+            if not view.has("sees(plant)"):
+                return None if "go_to(plant)" in self._blocked else Step("go_to(plant)", 3, "")
+            return None if WAIT in self._blocked else Step(WAIT, RIPENING_WAIT, "")
+        return self._solve(view, "do(place(plant))", chain, depth + 1)
+
     def _doable_now(self, view: View, action: str) -> bool:
         """The world model's word on an action the beliefs say is not ready (only in the state now)."""
         if self.judge is None or view.fluents != View.of(self._facts).fluents:
@@ -265,6 +298,8 @@ class Planner:
     def _do(self, view: View, action: str, chain, depth) -> Step | None:
         if action in self.book.impossible or action in self._blocked:
             return None
+        if action == "eat(plant)" and not (view.has("facing(ripe_plant)") or view.has("reachable(ripe_plant)")):
+            return self._tend_plant(view, chain, depth)
         reqs = self._requirements(view, action, chain, depth)
         if (reqs is None or reqs.action) and not action.startswith(("go_to(", "attack(", "eat(")) and self._doable_now(view, action):
             self._drop_false_beliefs(view, action)
@@ -277,23 +312,20 @@ class Planner:
         arg = arg[:-1]
         avoid = self.book.avoid.get(action, set())
         if name in ("collect", "drink", "attack", "eat", "go_to"):
-            target = "plant" if action == "eat(plant)" else arg
             if action == "eat(plant)":
-                if view.has("reachable(ripe_plant)") or view.has("facing(ripe_plant)"):
-                    return Step(action, 3, "")
-                if view.has("known(plant)"):
-                    return None
-                return self._solve(view, "do(place(plant))", chain, depth + 1)
+                return Step(action, 3, "")  # a ripe one is in reach (see _tend_plant)
+            target = arg
             if view.has(f"facing({target})"):
                 return Step(action, 1, "")
             if view.has(f"reachable({target})"):
                 return Step(action, 4 if target not in CREATURES else 8, "")
-            return Step(EXPLORE, 25 if target not in CREATURES else 60, "", target)
+            return self._explore(25 if target not in CREATURES else 60, target)
         if name == "place":
             facing = view.facing
-            if facing in self.placeable and f"facing({facing})" not in avoid:
+            ground = set(PLANT_GROUND) if arg == "plant" else self.placeable
+            if facing in ground and f"facing({facing})" not in avoid:
                 return Step(action, 1, "")
-            for material in sorted(self.placeable):
+            for material in sorted(ground):
                 if f"facing({material})" in avoid or f"go_to({material})" in self._blocked:
                     continue
                 if view.has(f"reachable({material})"):
