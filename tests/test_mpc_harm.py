@@ -282,3 +282,54 @@ def test_a_material_learnt_to_be_needed_nearby_is_sought_never_placed():
     assert (step.action, step.seek) == (EXPLORE, "coal")
     step = planner._solve(View.of(state + ["reachable(coal)"]), "do(make(wood_pickaxe))", frozenset(), 0)
     assert step.action == "go_to(coal)"
+
+
+def test_a_night_in_the_shelter_is_judged_on_health_alone():
+    rules = """\
+% r_shelter_dries: a night in the shelter costs 4 drink (observed after 100% of successes)
+may(r_shelter_dries,T,lost(drink,4)) :- occurs(T,shelter), not failed(T).
+% r_sleep_hurts: sleeping costs 3 health
+effect(r_sleep_hurts,T,lost(health,3)) :- occurs(T,sleep), not failed(T).
+"""
+    mpc = MPC(Scripted([]), WorldModel([gate_text(rules, "r.lp")]), rounds=3, lookahead=1)
+    facts = ["has(drink,4)", "has(health,9)", "night"]
+    assert mpc.harm(facts, "shelter", "survive: the night") is None, "the hours cost the drink, whatever is done"
+    assert mpc.harm(facts, "shelter", "do(place(table))") == "4 drink"
+    assert mpc.harm(facts, "sleep", "survive: energy") == "3 health"
+    night = Scripted(["shelter"])
+    night.propose = lambda facts, unlocked, blocked=frozenset(), hurt=False: Step("shelter", 1.0, "survive: the night")
+    assert MPC(night, WorldModel([gate_text(rules, "r.lp")]), rounds=3, lookahead=1).decide(facts, set(), set()).action == "shelter"
+
+
+def test_a_producer_turned_down_as_futile_is_no_longer_believed_in_this_episode():
+    rules = """\
+% r_stone_gives_diamond: collecting stone gives 1 diamond
+effect(r_stone_gives_diamond,T,gained(diamond,1)) :- occurs(T,collect(stone)), not failed(T).
+"""
+    run = AgentRun(AgentSpec(kind="prior"), "default", steps=50, seed=0)
+    planner = run._proposer()
+    mpc = MPC(planner, WorldModel([gate_text(rules, "r.lp")]), rounds=4, lookahead=1)
+    facts = ["has(health,9)", "has(food,9)", "has(drink,9)", "has(energy,9)", "has(wood_pickaxe,1)", "has(wood,9)",
+             "reachable(stone)", "reachable(tree)", "facing(grass)"]
+    planner.achievements = ["collect_stone"]
+    decision = mpc.decide(facts, set(), set())
+    assert decision.feedback == ["collect(stone) is predicted to cost no gain of stone"]
+    assert "collect(stone)" not in planner.book.produces["stone"]
+    assert mpc.decide(facts, set(), set()).feedback == [], "not proposed again"
+
+
+def test_a_skill_on_a_target_is_judged_where_it_will_face_the_target():
+    rules = """\
+% r_eat_unripe: only a ripe plant in front can be eaten
+fails(r_eat_unripe,T) :- occurs(T,eat(plant)), not holds(T,facing(ripe_plant)).
+"""
+    model = WorldModel([gate_text(rules, "r.lp")])
+    from walle_asp.agents.beliefs import RecipeBook
+
+    eat = Scripted(["eat(plant)"])
+    eat.book = RecipeBook()
+    facts = ["has(food,2)", "has(health,9)", "facing(grass)", "reachable(ripe_plant)", "reachable(plant)"]
+    decision = MPC(eat, model, rounds=3, lookahead=1).decide(facts, set(), set())
+    assert (decision.action, decision.predicted_ok) == ("eat(plant)", True)
+    unripe = [f for f in facts if f != "reachable(ripe_plant)"]
+    assert MPC(eat, model, rounds=3, lookahead=1).decide(unripe, set(), set()).action == EXPLORE

@@ -23,6 +23,8 @@ VITALS = ("health", "food", "drink", "energy")
 HARM_HEALTH = 2
 HARM_VITAL = 3
 VITAL_FLOOR = 3
+PASSING_TIME = ("shelter", "sleep")
+"""Skills that mostly let time pass (a night walled in, a sleep)."""
 SETTLED_SUPPORT = 8
 """Successes a learnt certain effect must rest on before what it leaves out is taken as never
 happening: a collect that gives wood or diamond at even odds shows only diamond four times in
@@ -63,11 +65,14 @@ class MPC:
                 return Decision(step.action, step.goal, round_, feedback, seek=step.seek)
             failing = self._first_failure(facts, step, unlocked, blocked | rejected)
             if failing is None:
-                harm = self.harm(facts, step.action) or self.futile(facts, step)
-                if harm is None:
+                harm = self.harm(facts, step.action, step.goal)
+                futile = None if harm else self.futile(facts, step)
+                if harm is None and futile is None:
                     return Decision(step.action, step.goal, round_, feedback, predicted_ok=True)
-                feedback.append(f"{step.action} is predicted to cost {harm}")
+                feedback.append(f"{step.action} is predicted to cost {harm or futile}")
                 rejected.add(step.action)
+                if futile is not None:
+                    self._forget_producer(step)
                 continue
             action, judgement = failing
             feedback.append(judgement.feedback(action))
@@ -76,16 +81,22 @@ class MPC:
                 rejected.add(action)
         return Decision(EXPLORE, "every proposal predicted to fail", self.rounds, feedback, predicted_ok=False)
 
-    def harm(self, facts: Iterable[str], action: str) -> str | None:
+    def harm(self, facts: Iterable[str], action: str, goal: str = "") -> str | None:
         """What ``action`` is predicted to cost (certain effects, and possible ones weighted by the
         chance their gloss gives) when that is too much:
         HARM_HEALTH health or more, or HARM_VITAL or more of another vital that it leaves below
-        VITAL_FLOOR; None when the cost is bearable."""
+        VITAL_FLOOR; None when the cost is bearable. A night in the shelter, or a sleep, done to
+        survive is judged on health alone: the food and drink it costs are the hours passing, which
+        any other choice pays as well."""
         if not self.judge_harm or self.model is None:
             return None
+        facts = self._as_done(facts, action)
         counts = View.of(facts).counts
+        hours_only = goal.startswith("survive:") and action in PASSING_TIME
         worst: dict[str, float] = {}
         for _rule, change, item, n, chance, _certain in self._changes(facts, action):
+            if hours_only and item != "health":
+                continue
             if change == "lost" and item in VITALS and n is not None:
                 worst[item] = max(worst.get(item, 0), chance * n)
         for item, loss in sorted(worst.items()):
@@ -99,18 +110,15 @@ class MPC:
         and the model predicts its action to give none of X while it predicts what else the action
         certainly does (a learnt effect only once seen SETTLED_SUPPORT times), or to lose X: why not
         (drinking water where water dries the player out)."""
-        goal = step.goal
-        if goal in ("survive: drink", "survive: food"):
-            item = goal[len("survive: "):]
-        elif goal.startswith("have(") and "," in goal:
-            item = goal[len("have("):goal.rindex(",")]
-        else:
+        item = _goal_item(step.goal)
+        if item is None:
             return None
         if self.model is None or step.action.split("(")[0] not in ("collect", "drink", "eat", "attack"):
             return None
         book = getattr(self.planner, "book", None)
         if book is not None and step.action not in book.produces.get(item, {}):
             return None  # a means to a producer (grass for the sapling of a plant to eat)
+        facts = self._as_done(facts, step.action)
         changes = self._changes(facts, step.action)
         tentative = self._tentative()
         certain = any(sure and rule not in tentative for rule, *_, sure in changes)
@@ -122,6 +130,30 @@ class MPC:
         if lost >= 0.5:
             return f"{lost:g} {item} (not a gain of it)"
         return f"no gain of {item}" if certain else None
+
+    def _forget_producer(self, step: Step) -> None:
+        """The model says ``step``'s action gives none of what it was done for: the planner stops
+        believing it does (for this episode), so that its next proposal is another way to the item
+        rather than the same one turned down again."""
+        item = _goal_item(step.goal)
+        book = getattr(self.planner, "book", None)
+        if item is not None and book is not None:
+            book.produces.get(item, {}).pop(step.action, None)
+
+    @staticmethod
+    def _as_done(facts: Iterable[str], action: str) -> list[str]:
+        """The state an action is judged in. A skill on a target (collect, drink, eat, attack) first
+        walks to face it, and its records are taken there: a ripe plant to eat is faced when eaten."""
+        facts = list(facts)
+        name, _, arg = action.partition("(")
+        if name not in ("collect", "drink", "eat", "attack") or not arg.endswith(")"):
+            return facts
+        target = arg[:-1]
+        if action == "eat(plant)" and "reachable(ripe_plant)" in facts:
+            target = "ripe_plant"
+        if f"facing({target})" in facts or f"reachable({target})" not in facts:
+            return facts
+        return sorted([f for f in facts if not f.startswith("facing(")] + [f"facing({target})"])
 
     def _loss_if_held(self, facts: Iterable[str], action: str, item: str) -> float:
         """The loss of ``item`` the model predicts for ``action`` had one been held: a rule that
@@ -165,7 +197,7 @@ class MPC:
         state = list(facts)
         action = step.action
         for depth in range(self.lookahead):
-            judgement = self.model.check(state, action)
+            judgement = self.model.check(self._as_done(state, action), action)
             if not judgement.ok:
                 return action, judgement
             if depth + 1 == self.lookahead:
@@ -176,6 +208,15 @@ class MPC:
                 break
             action = nxt.action
         return None
+
+
+def _goal_item(goal: str) -> str | None:
+    """The item a step is done for: X of ``survive: X`` (drink, food) and of ``have(X,N)``."""
+    if goal in ("survive: drink", "survive: food"):
+        return goal[len("survive: "):]
+    if goal.startswith("have(") and "," in goal:
+        return goal[len("have("):goal.rindex(",")]
+    return None
 
 
 def _most(changes, change: str, item: str) -> float:
