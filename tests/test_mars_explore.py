@@ -435,3 +435,35 @@ def test_an_item_a_collect_requires_counts_as_held_when_its_outcome_is_left_open
     explorer.env.player.inventory.update(sapling=1, wood_pickaxe=1)
     assert explorer._held() == {"sapling", "wood_pickaxe"}
     assert _staged_explorer(ground="grass")._held() == frozenset(), "default: a sapling is needed by no collect"
+
+
+def test_with_no_food_in_reach_the_explorer_grows_a_plant_of_its_own(monkeypatch):
+    from walle_asp.envs.mars.explore import WAIT, Explorer
+
+    explore_module = importlib.import_module("walle_asp.envs.mars.explore")
+
+    explorer = Explorer(load_world("default"), seed=0, steps=400)
+    explorer._begin(0)
+    inventory = explorer.env.player.inventory
+    inventory["sapling"] = 0
+    assert explorer._farm({"grass", "sand"}) == "collect(grass)", "default: grass gives a sapling now and then"
+    assert explorer._farm({"sand"}) is None
+    inventory["sapling"] = 1
+    monkeypatch.setattr(explore_module, "facing_of", lambda env: "sand")
+    assert explorer._farm({"grass", "sand"}) == "go_to(grass)", "a sapling goes on grass here"
+    monkeypatch.setattr(explore_module, "facing_of", lambda env: "grass")
+    assert explorer._farm({"grass", "sand"}) == "place(plant)"
+    assert explorer._farm({"grass", "plant"}) == "go_to(plant)", "remembered out of view: it may have ripened"
+    explorer.scene.visible = {(1, 1): "plant"}
+    assert explorer._farm({"grass", "plant"}) == WAIT, "in view and not ripe: it ripens by itself"
+
+
+def test_the_explorer_farms_only_where_plants_feed():
+    from walle_asp.envs.mars.explore import Explorer
+
+    world = load_world("default")
+    plant = world.npc_objects["plant"].model_copy(update={"inc_food_func": 0})
+    starving = world.model_copy(update={"npc_objects": {**world.npc_objects, "plant": plant}})
+    explorer = Explorer(starving, seed=0, steps=400)
+    explorer._begin(0)
+    assert explorer._farm({"grass"}) is None

@@ -8,8 +8,9 @@ Each episode interleaves six kinds of choice, all drawn from a seeded generator:
 * **probes**: a random action of a random kind (make, place, collect, drink, go_to a material or a
   plant, attack, eat, sleep) in whatever state the player is in, favouring the action terms seen
   least, so that actions are seen to *fail* where they should;
-* **survival**: drink, eat or sleep when a vital runs low, with sources the world says help; at
-  dusk, a walk to where the shelter can dig in;
+* **survival**: drink, eat or sleep when a vital runs low, with sources the world says help (with
+  no food in reach, a plant of its own: see ``Explorer._farm``); at dusk, a walk to where the
+  shelter can dig in;
 * **experiments**: a collect whose outcome with the tools now held what was seen leaves open
   (see ``Explorer._open``), tried while it is near, and farther afield before a tool is made.
 * **the last episode's dues**: in the run's last episode, a place or make the run has never seen
@@ -601,6 +602,10 @@ class Explorer:
                     if plan is not None and len(plan.moves) > CHASE:
                         return Walk(plan.moves[: len(plan.moves) - CHASE // 2], f"eat({target})")  # too far to chase: walk near first
                     return f"eat({target})"
+            if inv["food"] <= LOW:
+                farm = self._farm(reachable)
+                if farm is not None:
+                    return farm
         if inv["energy"] <= 3 and not (set(self.scene.visible.values()) & {"zombie", "skeleton"}):
             return "sleep"
         if 0 < to_night <= PREPARE:
@@ -706,6 +711,26 @@ class Explorer:
     def _short_for(self, material: str) -> dict[str, int]:
         """What collecting ``material`` requires that is not held."""
         return {i: n for i, n in self.world.collect[material].require.items() if self._have(i) < n}
+
+    def _farm(self, reachable: set[str]) -> str | None:
+        """With no food in reach, a plant of one's own where the world's plants feed (one grows
+        back after it is eaten): one in view not yet ripe is waited for, one remembered out of
+        view walked back to, a sapling held is planted, else one is collected where the world
+        gives it."""
+        if "plant" not in self._food_sources() or "plant" not in self.world.place:
+            return None
+        if "plant" in reachable:
+            return WAIT if "plant" in self.scene.visible.values() else "go_to(plant)"
+        rule = self.world.place["plant"]
+        if all(self._have(i) >= n for i, n in rule.uses.items()):
+            if facing_of(self.env) in rule.where:
+                return "place(plant)"
+            ground = [m for m in sorted(rule.where) if m in reachable and m not in self.world.harmful_ground()]
+            return f"go_to({ground[0]})" if ground else None
+        for material, collect in sorted(self.world.collect.items()):
+            if "sapling" in collect.receive and material in reachable and not self._short_for(material):
+                return self._collect_action(material)
+        return None
 
     def _food_sources(self) -> list[str]:
         out = []
