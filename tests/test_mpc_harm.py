@@ -333,3 +333,21 @@ fails(r_eat_unripe,T) :- occurs(T,eat(plant)), not holds(T,facing(ripe_plant)).
     assert (decision.action, decision.predicted_ok) == ("eat(plant)", True)
     unripe = [f for f in facts if f != "reachable(ripe_plant)"]
     assert MPC(eat, model, rounds=3, lookahead=1).decide(unripe, set(), set()).action == EXPLORE
+
+
+def test_a_source_of_drink_that_only_ever_failed_is_tried_holding_what_it_was_never_tried_with():
+    run = AgentRun(AgentSpec(kind="walle"), "survival_task", steps=50, seed=0)
+    run.skills.begin_episode(1, 0)
+    planner = run._proposer()
+    dry = ["has(wood,2)", "has(health,9)", "has(drink,2)", "reachable(water)", "facing(grass)"]
+    run._raise_richest("collect(water)", dry)
+    run.ever_held |= {"wood", "sapling"}
+    assert run._stock_targets("collect(water)", planner) == {"sapling": 1}, "not one more wood: what was never held"
+    assert run._stock_for_retries(planner)["sapling"] == 1
+    assert run._achievement_retry(dry, planner) is None, "no sapling in hand yet"
+    held = dry + ["has(sapling,1)"]
+    assert run._achievement_retry([f for f in held if f != "reachable(water)"], planner) is None, "no water in reach"
+    assert run._achievement_retry(held, planner) == "collect(water)"
+    assert run.richest_failure["collect(water)"]["sapling"] == 1, "tried with it now"
+    run._raise_richest("place(table)", dry)
+    assert run._stock_targets("place(table)", planner) == {"wood": 3}, "a place or make: one more of what was held"

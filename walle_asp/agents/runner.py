@@ -186,6 +186,8 @@ class AgentRun:
         self.richest_failure: dict[str, Counter] = {}
         """Per action that never succeeded: the most of each item held at any of its failures."""
         self.stock_rounds: Counter = Counter()
+        self.ever_held: set[str] = set()
+        """Items held at some point of the run: what it knows how to come by."""
         self.stock_since: dict[str, int] = {}
         """Per action being stocked for: the step of its last try (within the current episode)."""
         self.learn_seconds = 0.0
@@ -275,6 +277,7 @@ class AgentRun:
             now = self.env.step_count
             blocked = {a for a, until in blocked_until.items() if until > now}
             health = _count(facts, "health")
+            self.ever_held.update(item for item, n in _holdings(facts).items() if n > 0)
             curious = self.aligner is not None and self.spec.experiments and learning and health >= SAFE_HEALTH
             if isinstance(planner, Planner):
                 planner.stock = self._stock_for_retries(planner) if curious else {}
@@ -463,15 +466,25 @@ class AgentRun:
         return out
 
     def _stock_targets(self, action: str, planner: Planner) -> dict[str, int]:
+        """A place or make: one more of every collected item than at its failures. A source of a
+        vital: one of every item the run has held but never at its failures (water that is drunk
+        only with a sapling in hand is never drunk by trying it with more of what was held)."""
         richest = self.richest_failure.get(action, Counter())
-        return {
-            item: n + 1
-            for item, n in richest.items()
-            if 0 < n < STOCK_CAP and any(a.startswith(("collect(", "drink(")) for a in planner.book.produces.get(item, {}))
-        }
 
-    def _stocking(self) -> list[str]:
-        return [a for a in sorted(self.richest_failure) if a.startswith(("place(", "make(")) and self.stock_rounds[a] < STOCK_ROUNDS]
+        def collected(item: str) -> bool:
+            return any(a.startswith(("collect(", "drink(")) for a in planner.book.produces.get(item, {}))
+
+        if self._vital_source(action, planner):
+            return {item: 1 for item in sorted(self.ever_held) if richest[item] == 0 and item not in VITALS and collected(item)}
+        return {item: n + 1 for item, n in richest.items() if 0 < n < STOCK_CAP and collected(item)}
+
+    @staticmethod
+    def _vital_source(action: str, planner: Planner) -> bool:
+        return action.startswith(("collect(", "drink(")) and any(action in planner.book.produces.get(v, {}) for v in ("drink", "food"))
+
+    def _stocking(self, planner: Planner) -> list[str]:
+        return [a for a in sorted(self.richest_failure)
+                if (a.startswith(("place(", "make(")) or self._vital_source(a, planner)) and self.stock_rounds[a] < STOCK_ROUNDS]
 
     def _stock_for_retries(self, planner: Planner) -> dict[str, int]:
         """For each place or make that has only ever failed (at most STOCK_ROUNDS times over): one
@@ -479,7 +492,7 @@ class AgentRun:
         to a richer test (a table that costs four coal is not found by trying it with the one coal
         a player happens to hold)."""
         out: dict[str, int] = {}
-        for action in self._stocking():
+        for action in self._stocking(planner):
             for item, n in self._stock_targets(action, planner).items():
                 out[item] = max(out.get(item, 0), n)
         return out
@@ -488,13 +501,15 @@ class AgentRun:
         """A place or make whose stock is complete, or that has waited STOCK_PATIENCE steps for it
         and holds more of something than at any of its failures, where it can be done right here."""
         view = View.of(facts)
-        for action in self._stocking():
+        for action in self._stocking(planner):
             targets = self._stock_targets(action, planner)
             complete = bool(targets) and all(view.count(item) >= n for item, n in targets.items())
             waited = self.env.step_count - self.stock_since.get(action, self.env.step_count) >= STOCK_PATIENCE
             if not complete and not (waited and action in self._retry(facts)):
                 continue
-            if action.startswith("make(") or (action.startswith("place(") and view.facing in planner.placeable):
+            target = action[action.index("(") + 1 : -1]
+            if (action.startswith("make(") or (action.startswith("place(") and view.facing in planner.placeable)
+                    or (action.startswith(("collect(", "drink(")) and view.has(f"reachable({target})"))):
                 self.stock_rounds[action] += 1
                 self.stock_since[action] = self.env.step_count
                 self._raise_richest(action, facts)
