@@ -4,7 +4,8 @@ The planner is the agent's proposer (in the paper, an LLM; here a planner that b
 :class:`~walle_asp.agents.beliefs.RecipeBook` says, common sense by default). It turns each
 achievement not yet unlocked into a goal, chains backwards through what it believes an action
 needs (items, stations nearby, a target in reach) and what produces each item, and proposes the
-first action of the cheapest chain. Survival comes first when a vital runs low.
+first action of the cheapest chain. Survival comes first when a vital runs low, from what is in
+reach however dear (with no cow in reach, a sapling planted and its plant eaten when ripe).
 
 Goals: ``have(I, n)`` (hold at least n of item I), ``do(A)`` (an action), ``near(S)`` (a station
 in the 3x3 square). The plan cost is a rough count of skills, with travel and chance folded in; it
@@ -32,6 +33,7 @@ DISTRUST_AFTER = 3
 """A producer believed in loses the planner's trust only once it was tried so often that it should
 have given its item this many times (a sapling at one grass in ten takes thirty tries, not five)."""
 WAIT = "noop"
+"""What the planner answers while a plant in view ripens: one step of waiting."""
 PLANT_GROUND = ("grass",)
 """Crafter's ground for a sapling (a table or a furnace also goes on sand and path)."""
 RIPENING_WAIT = 10

@@ -490,7 +490,8 @@ class AgentRun:
         """For each place or make that has only ever failed (at most STOCK_ROUNDS times over): one
         more of every collected item than it was ever tried with, so that "it always fails" is put
         to a richer test (a table that costs four coal is not found by trying it with the one coal
-        a player happens to hold)."""
+        a player happens to hold); for each source of drink or food that has only ever failed, what
+        :meth:`_stock_targets` names for it."""
         out: dict[str, int] = {}
         for action in self._stocking(planner):
             for item, n in self._stock_targets(action, planner).items():
@@ -498,8 +499,9 @@ class AgentRun:
         return out
 
     def _achievement_retry(self, facts: Sequence[str], planner: Planner) -> str | None:
-        """A place or make whose stock is complete, or that has waited STOCK_PATIENCE steps for it
-        and holds more of something than at any of its failures, where it can be done right here."""
+        """A place or make (or a source of drink or food) whose stock is complete, or that has waited
+        STOCK_PATIENCE steps for it and holds more of something than at any of its failures, where
+        it can be done right here (a collect or a drink: its target in reach)."""
         view = View.of(facts)
         for action in self._stocking(planner):
             targets = self._stock_targets(action, planner)
