@@ -67,3 +67,21 @@ def test_chance_from_the_gloss():
     assert chance_of("x (observed after 33% of successes)") == 0.33
     assert chance_of("gives 1 sapling with probability 0.5") == 0.5
     assert chance_of("certain") is None
+
+
+def test_an_action_that_must_face_its_target_is_read_facing_it():
+    rules = gate_text("""
+% r_unripe: only a ripe plant in front can be eaten
+fails(r_unripe, T) :- occurs(T, eat(plant)), not holds(T, facing(ripe_plant)).
+% r_plant_food: eating a ripe plant gives food
+effect(r_plant_food, T, gained(food, 4)) :- occurs(T, eat(plant)), not failed(T).
+% r_plant_wood: eating a plant needs a wood pickaxe
+fails(r_plant_wood, T) :- occurs(T, eat(plant)), count(T, wood_pickaxe, N), N < 1.
+% r_never: sleeping never works
+fails(r_never, T) :- occurs(T, sleep).
+""", "plant.lp")
+    found = edges(build(rules, actions=["eat(plant)", "sleep"]))
+    assert ("eat(plant)", "produces", "food", 4, None) in found
+    assert {e for e in found if e[0] == "eat(plant)" and e[1] == "requires"} == {("eat(plant)", "requires", "wood_pickaxe", 1, None)}, \
+        "what it needs besides facing the plant, nothing else"
+    assert not [e for e in found if e[0] == "sleep"], "an action that fails whatever it faces has no edges"
