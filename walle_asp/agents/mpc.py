@@ -115,7 +115,7 @@ class MPC:
             return None
         if self.model is None or step.action.split("(")[0] not in ("collect", "drink", "eat", "attack"):
             return None
-        book = getattr(self.planner, "book", None)
+        book = self.planner.book
         if book is not None and step.action not in book.produces.get(item, {}):
             return None  # a means to a producer (grass for the sapling of a plant to eat)
         facts = self._as_done(facts, step.action)
@@ -136,7 +136,7 @@ class MPC:
         believing it does (for this episode), so that its next proposal is another way to the item
         rather than the same one turned down again."""
         item = _goal_item(step.goal)
-        book = getattr(self.planner, "book", None)
+        book = self.planner.book
         if item is not None and book is not None:
             book.produces.get(item, {}).pop(step.action, None)
 

@@ -123,7 +123,6 @@ class Planner:
         view = View.of(self._facts)
         self._hurt = hurt
         self._blocked = set(blocked)
-        self._reach_only = False
         survival = self._survival(view)
         if survival is not None:
             return survival
