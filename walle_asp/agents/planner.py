@@ -259,9 +259,11 @@ class Planner:
                     return None
                 total += step.cost
                 first = first or (step if step.action else None)
-        for station in sorted(self.book.nearby.get(action, ())):
+        stations = sorted(self.book.nearby.get(action, ()))
+        keep = any(view.has(f"near({s})") for s in stations)
+        for station in stations:
             if not view.has(f"near({station})"):
-                step = self._solve(view, f"near({station})", chain, depth + 1)
+                step = self._station(view, station, keep, chain, depth)
                 if step is None:
                     return None
                 total += step.cost
@@ -277,6 +279,16 @@ class Planner:
                     continue
             return None
         return Step(first.action, total, "", first.seek) if first else Step("", total, "")
+
+    def _station(self, view: View, station: str, keep: bool, chain, depth) -> Step | None:
+        """Toward ``station`` in the 3x3 square. ``keep``: another station the action needs is near
+        now, and walking to a far one would lose it (a table and a furnace apart are walked between
+        for ever): a new one is placed here, when what it takes is at hand or in reach."""
+        if keep and station in PLACEABLE:
+            step = self._solve(view, f"do(place({station}))", chain, depth + 1)
+            if step is not None and step.action != EXPLORE:
+                return step
+        return self._solve(view, f"near({station})", chain, depth + 1)
 
     def _tend_plant(self, view: View, chain, depth) -> Step | None:
         """Toward eating a plant when none in reach is ripe: a plant remembered out of view is
