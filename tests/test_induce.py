@@ -456,3 +456,19 @@ def test_asking_for_more_than_every_success_used_weighs_more_than_a_station_miss
         T(5, ["has(wood,1)", "has(stone,5)", "near(table)", "near(furnace)"], sword, True, ["has(stone,4)", "has(stone_sword,1)", "near(table)", "near(furnace)"]),
     ]
     _assert_lighter(seen, sword, "r_make_stone_sword_no_near_furnace", "r_make_stone_sword_lacks_stone_5")
+
+
+def test_more_than_one_of_an_item_the_action_does_not_use_up_weighs_more_than_a_missing_sapling():
+    # w809: water is drunk only with a sapling in hand; every failure also held fewer than two
+    # diamonds and every success three or more, so "fails with fewer than two diamonds" (first by
+    # id) explained the failures as well, and fresh drinks with a sapling and no diamond refuted it
+    plant = T(40, ["has(sapling,2)", "facing(grass)"], "place(plant)", True, ["has(sapling,1)", "facing(plant)"])
+    table = T(41, ["has(diamond,3)", "facing(grass)"], "place(table)", True, ["has(diamond,1)", "facing(table)"])
+    water = [
+        T(42, ["has(diamond,1)"], "drink(water)", False),
+        T(43, [], "drink(water)", False),
+        T(44, ["has(diamond,1)"], "drink(water)", False),
+        T(45, ["has(sapling,1)", "has(diamond,3)"], "drink(water)", True),
+        T(46, ["has(sapling,1)", "has(diamond,4)"], "drink(water)", True),
+    ]
+    _assert_lighter(water + [plant, table], "drink(water)", "r_drink_water_lacks_sapling_1", "r_drink_water_lacks_diamond_2")

@@ -199,13 +199,17 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     it reads the time of day (of "fails in daylight" and "fails with no furnace near", where every
     failure fell in the day, the second); plus one when it asks for more of an item than every
     success of the action used up (a stone sword seen to use one stone, said to need five: the
-    five were held by chance, and of that and "no furnace near", the second). A conjunction of
+    five were held by chance, and of that and "no furnace near", the second); plus one when it asks
+    for more than one of an item the action does not use up (what is only held, a tool or a sapling
+    in hand, is held one at a time: of "fails with fewer than two diamonds" and "fails with no
+    sapling", where every failure lacked both and diamonds were never spent by it, the second). A conjunction of
     ``suspects`` (see :func:`_specific_where_ambiguous`) names one cause the data cannot single out
     and weighs as one literal."""
     entailed = all(lit.family == "lacks" and consumed.get(lit.subject) == lit.k for lit in literals)
     unused_resource = any(lit.family == "lacks" and lit.subject in roles.spent and lit.subject not in consumed for lit in literals)
     raw = any(lit.family == "lacks" and lit.subject not in roles.tools and lit.subject not in consumed for lit in literals)
     overasks = any(lit.family == "lacks" and consumed.get(lit.subject, lit.k) < lit.k for lit in literals)
+    hoards = any(lit.family == "lacks" and lit.k > 1 and lit.subject not in consumed for lit in literals)
     reads_weak = 3 * any(lit.family in ("holds", "absent") and lit.subject.split("(")[0] in weak for lit in literals)
     vital = 2 * any(lit.family in ("lacks", "holds_at_least") and lit.subject in roles.drifting for lit in literals)
     excess = any(lit.family == "holds_at_least" and lit.subject not in roles.drifting for lit in literals)
@@ -220,7 +224,7 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     timed = any(lit.family in ("holds", "absent") and lit.subject == "night" for lit in literals)
     return (
         3 * (1 if suspects and literals else len(literals)) + (0 if literals and entailed else 1)
-        + unused_resource + raw + overasks + reads_weak + vital + excess + unfaced + crowded + unplaced + blind + tool_for_tool + timed
+        + unused_resource + raw + overasks + hoards + reads_weak + vital + excess + unfaced + crowded + unplaced + blind + tool_for_tool + timed
     )
 
 
