@@ -99,23 +99,23 @@ def test_an_action_that_only_ever_failed_sets_a_richer_stock_and_is_retried_wher
     planner = run._proposer()
     poor = ["has(coal,1)", "has(wood,2)", "has(wood_pickaxe,1)", "has(health,9)", "facing(grass)"]
     run._note_outcome(Transition(id="t1", before=poor, action="place(table)", success=False))
-    # one more of each collected item it was tried with; not of a tool, nor of a vital
+    # twice as many of each collected item as it was tried with; not of a tool, nor of a vital
     stock = run._stock_for_retries(planner)
-    assert stock == {"coal": 2, "wood": 3}
+    assert stock == {"coal": 2, "wood": 4}
     planner.stock = stock
-    assert "have(coal,2)" in planner.goals(View.of(poor), set()) and "have(wood,3)" in planner.goals(View.of(poor), set())
-    assert run._achievement_retry(["has(coal,2)", "has(wood,2)", "facing(grass)"], planner) is None  # stock not complete
-    richer = ["has(coal,2)", "has(wood,3)", "has(health,9)"]
+    assert "have(coal,2)" in planner.goals(View.of(poor), set()) and "have(wood,4)" in planner.goals(View.of(poor), set())
+    assert run._achievement_retry(["has(coal,2)", "has(wood,3)", "facing(grass)"], planner) is None  # stock not complete
+    richer = ["has(coal,2)", "has(wood,4)", "has(health,9)"]
     assert run._achievement_retry(richer + ["facing(tree)"], planner) is None  # a table cannot go on a tree
     assert run._achievement_retry(richer + ["facing(grass)"], planner) == "place(table)"
     assert run._achievement_retry(richer + ["facing(grass)"], planner) is None  # once per richer state
-    assert run._stock_for_retries(planner) == {"coal": 3, "wood": 4}
+    assert run._stock_for_retries(planner) == {"coal": 4, "wood": 8}
     run.stock_rounds["place(table)"] = STOCK_ROUNDS
     assert run._stock_for_retries(planner) == {}  # given up after STOCK_ROUNDS richer tries
     assert isinstance(planner, Planner)
 
 
-def test_a_richer_retry_climbs_to_the_inventory_cap_before_it_gives_up():
+def test_a_richer_retry_doubles_up_to_the_inventory_cap_before_it_gives_up():
     from walle_asp.agents.planner import INVENTORY_CAP
     from walle_asp.records import Transition
 
@@ -130,7 +130,7 @@ def test_a_richer_retry_climbs_to_the_inventory_cap_before_it_gives_up():
         held = [f"has(coal,{stock['coal']})", "facing(grass)"]
         assert run._achievement_retry(held, planner) == "place(table)"
         tried_with.append(stock["coal"])
-    assert tried_with == list(range(2, INVENTORY_CAP + 1)), "one more coal each round, up to the cap (a table may cost four)"
+    assert tried_with == [2, 4, 8, INVENTORY_CAP], "twice the coal each round, up to the cap (a table may cost eight)"
 
 
 def test_a_possible_loss_weighs_by_its_chance():
@@ -350,4 +350,4 @@ def test_a_source_of_drink_that_only_ever_failed_is_tried_holding_what_it_was_ne
     assert run._achievement_retry(held, planner) == "collect(water)"
     assert run.richest_failure["collect(water)"]["sapling"] == 1, "tried with it now"
     run._raise_richest("place(table)", dry)
-    assert run._stock_targets("place(table)", planner) == {"wood": 3}, "a place or make: one more of what was held"
+    assert run._stock_targets("place(table)", planner) == {"wood": 4}, "a place or make: twice what was held"

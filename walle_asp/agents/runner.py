@@ -45,6 +45,10 @@ FRONTIER_STEPS = 8
 BLOCK_STEPS = 40
 SAFE_HEALTH = 5
 """Experiments (actions tried only to learn what they do) wait until health is at least this."""
+PARCHED = 1
+"""At or below this drink (or food), with no way to it that the planner believes in, WALL-E
+experiments whatever its health: a known way that always fails will not save it, an untried one
+may (a sapling from sand, where water is drunk only with one in hand)."""
 MAX_IDLE = 8
 """Skills in a row that took no step (a go_to already facing its target) before a noop lets time pass."""
 SUDDEN_LOSS = 3
@@ -278,16 +282,24 @@ class AgentRun:
             blocked = {a for a, until in blocked_until.items() if until > now}
             health = _count(facts, "health")
             self.ever_held.update(item for item, n in _holdings(facts).items() if n > 0)
-            curious = self.aligner is not None and self.spec.experiments and learning and health >= SAFE_HEALTH
+            can_experiment = self.aligner is not None and self.spec.experiments and learning
+            parched = self._parched(facts, planner, blocked) if can_experiment and isinstance(planner, Planner) else []
+            curious = can_experiment and (health >= SAFE_HEALTH or bool(parched))
             if isinstance(planner, Planner):
                 planner.stock = self._stock_for_retries(planner) if curious else {}
-            retry = self._achievement_retry(facts, planner) if curious else None
+            retry = self._achievement_retry(facts, planner, parched) if curious else None
             why = "again, with more"
             if retry is None and curious and isinstance(planner, Planner):
                 retry, why = self._belief_probe(facts, planner), "before paying for what it is believed to need"
             decision = mpc.decide(facts, self.env.engine.unlocked, blocked, hurt=health < last_health)
             if retry is not None and not decision.goal.startswith("survive"):
                 decision = replace(decision, action=retry, goal=f"experiment: {retry} {why}", predicted_ok=None)
+            elif parched and decision.goal not in {f"survive: {v}" for v in parched} and not decision.goal.startswith("survive: defend"):
+                trial = self._parched_trial(facts, rng, blocked, parched, planner)
+                if trial is not None:
+                    decision = replace(decision, action=trial, goal=f"experiment: {trial} for {', '.join(parched)}", predicted_ok=None)
+                else:  # nothing here left to try: new ground may hold what works
+                    decision = replace(decision, action=EXPLORE, goal=f"explore: for {', '.join(parched)}", seek=None, predicted_ok=None)
             last_health = health
             predicted_failures += len(decision.feedback)
             action = decision.action
@@ -466,9 +478,11 @@ class AgentRun:
         return out
 
     def _stock_targets(self, action: str, planner: Planner) -> dict[str, int]:
-        """A place or make: one more of every collected item than at its failures. A source of a
-        vital: one of every item the run has held but never at its failures (water that is drunk
-        only with a sapling in hand is never drunk by trying it with more of what was held)."""
+        """A place or make: twice as many of every collected item as at its richest failure (at
+        least one more, at most the cap): an unknown amount is found in a few rounds, a table of
+        eight coal first tried with one at the fourth, not the eighth. A source of a vital: one of
+        every item the run has held but never at its failures (water that is drunk only with a
+        sapling in hand is never drunk by trying it with more of what was held)."""
         richest = self.richest_failure.get(action, Counter())
 
         def collected(item: str) -> bool:
@@ -476,7 +490,7 @@ class AgentRun:
 
         if self._vital_source(action, planner):
             return {item: 1 for item in sorted(self.ever_held) if richest[item] == 0 and item not in VITALS and collected(item)}
-        return {item: n + 1 for item, n in richest.items() if 0 < n < STOCK_CAP and collected(item)}
+        return {item: min(STOCK_CAP, 2 * n) for item, n in richest.items() if 0 < n < STOCK_CAP and collected(item)}
 
     @staticmethod
     def _vital_source(action: str, planner: Planner) -> bool:
@@ -487,10 +501,10 @@ class AgentRun:
                 if (a.startswith(("place(", "make(")) or self._vital_source(a, planner)) and self.stock_rounds[a] < STOCK_ROUNDS]
 
     def _stock_for_retries(self, planner: Planner) -> dict[str, int]:
-        """For each place or make that has only ever failed (at most STOCK_ROUNDS times over): one
-        more of every collected item than it was ever tried with, so that "it always fails" is put
-        to a richer test (a table that costs four coal is not found by trying it with the one coal
-        a player happens to hold); for each source of drink or food that has only ever failed, what
+        """For each place or make that has only ever failed (at most STOCK_ROUNDS times over): more
+        of every collected item than it was ever tried with (see :meth:`_stock_targets`), so that
+        "it always fails" is put to a richer test (a table that costs four coal is not found by
+        trying it with the one coal a player happens to hold); for each source of drink or food that has only ever failed, what
         :meth:`_stock_targets` names for it."""
         out: dict[str, int] = {}
         for action in self._stocking(planner):
@@ -498,15 +512,17 @@ class AgentRun:
                 out[item] = max(out.get(item, 0), n)
         return out
 
-    def _achievement_retry(self, facts: Sequence[str], planner: Planner) -> str | None:
+    def _achievement_retry(self, facts: Sequence[str], planner: Planner, parched: Sequence[str] = ()) -> str | None:
         """A place or make (or a source of drink or food) whose stock is complete, or that has waited
-        STOCK_PATIENCE steps for it and holds more of something than at any of its failures, where
-        it can be done right here (a collect or a drink: its target in reach)."""
+        STOCK_PATIENCE steps for it (a source of a vital that is ``parched``: no wait) and holds more
+        of something than at any of its failures, where it can be done right here (a collect or a
+        drink: its target in reach)."""
         view = View.of(facts)
         for action in self._stocking(planner):
             targets = self._stock_targets(action, planner)
             complete = bool(targets) and all(view.count(item) >= n for item, n in targets.items())
-            waited = self.env.step_count - self.stock_since.get(action, self.env.step_count) >= STOCK_PATIENCE
+            urgent = any(action in planner.book.produces.get(v, {}) for v in parched)
+            waited = urgent or self.env.step_count - self.stock_since.get(action, self.env.step_count) >= STOCK_PATIENCE
             if not complete and not (waited and action in self._retry(facts)):
                 continue
             target = action[action.index("(") + 1 : -1]
@@ -536,6 +552,32 @@ class AgentRun:
                 return action
         return None
 
+    @staticmethod
+    def _parched(facts: Sequence[str], planner: Planner, blocked: set[str]) -> list[str]:
+        """The vitals (drink, food) at or below PARCHED whose every source believed in and in reach
+        is believed impossible or was given up (what is here does not work; where nothing is in
+        reach, exploring for a source is what helps)."""
+        reachable = {f[10:-1] for f in facts if f.startswith("reachable(")} | {f[7:-1] for f in facts if f.startswith("facing(")}
+        out = []
+        for vital in ("drink", "food"):
+            if _count(facts, vital) > PARCHED:
+                continue
+            here = [a for a in planner.book.produces.get(vital, {}) if "(" in a and a[a.index("(") + 1 : -1] in reachable]
+            if here and all(a in planner.book.impossible or a in blocked for a in here):
+                out.append(vital)
+        return out
+
+    def _parched_trial(self, facts: list[str], rng: random.Random, blocked: set[str], parched: Sequence[str], planner: Planner) -> str | None:
+        """What a ``parched`` player tries: a source of the vital that only ever failed, again now
+        that more of something is held (see :meth:`_retry`), else an action on a reachable material
+        not yet tried (it may be the source), else any other retry."""
+        sources = [a for a in self._retry(facts) if any(a in planner.book.produces.get(v, {}) for v in parched)]
+        if sources:
+            action = rng.choice(sources)
+            self._raise_richest(action, facts)
+            return action
+        return self._untried(facts, rng, blocked) or self._experiment(facts, rng, blocked)
+
     def _experiment(self, facts: list[str], rng: random.Random, blocked: set[str]) -> str | None:
         """An action on a reachable material that has not been tried in this run, or one that has
         only ever failed and may not now (see :meth:`_retry`)."""
@@ -544,6 +586,9 @@ class AgentRun:
             action = rng.choice(retry)
             self._raise_richest(action, facts)
             return action
+        return self._untried(facts, rng, blocked)
+
+    def _untried(self, facts: list[str], rng: random.Random, blocked: set[str]) -> str | None:
         options = []
         for f in facts:
             if f.startswith("reachable(") and f.endswith(")"):
@@ -597,10 +642,10 @@ STOCK_CAP = INVENTORY_CAP
 STOCK_PATIENCE = 150
 """Steps a richer retry waits for its whole stock before it settles for holding more of something."""
 STOCK_ROUNDS = STOCK_CAP
-"""Richer retries of one place or make per run before its stock is given up: each holds one more
-of every item than any failure did, so that an item held once at a failure is tried at every
-count up to the cap (a table that costs four coal, first tried with one, needs three rounds after
-that first coal; with three rounds, spent before any coal was held, it was never found)."""
+"""Richer retries of one place or make per run before its stock is given up: each holds twice as
+many of every item as any failure did (see AgentRun._stock_targets), so that an item held once at
+a failure reaches the cap in four rounds; rounds spent before any of it was held count too (with
+three rounds, spent before any coal was held, a table of four coal was never found)."""
 RETRIED = ("place", "make", "collect", "drink")
 """Kinds of action an experiment tries again after it has only ever failed."""
 
