@@ -7,7 +7,10 @@
   The model starts as the common-sense prior; after a misprediction, once ``learn_every`` new
   transitions have gathered (and at the end of each episode), an alignment iteration runs on
   everything seen so far. When the planner has nothing in reach, WALL-E experiments: it tries an
-  action on a reachable material its model predicts nothing about, to learn what it gives.
+  action on a reachable material its model predicts nothing about, to learn what it gives; with
+  drink or food at PARCHED and every source of it in reach given up, it does so whatever its
+  health and before any achievement. A place or make that only ever failed is retried holding
+  twice what its richest failure held (see ``AgentRun._stock_targets``).
 * ``oracle``: the same planner with MPC against the world's true rules: the ceiling.
 
 Where the knowledge sits (``knowledge_in``): ``model`` (the paper's best: the planner keeps common
@@ -46,9 +49,10 @@ BLOCK_STEPS = 40
 SAFE_HEALTH = 5
 """Experiments (actions tried only to learn what they do) wait until health is at least this."""
 PARCHED = 1
-"""At or below this drink (or food), with no way to it that the planner believes in, WALL-E
-experiments whatever its health: a known way that always fails will not save it, an untried one
-may (a sapling from sand, where water is drunk only with one in hand)."""
+"""At or below this drink (or food), with every source of it in reach believed impossible or given
+up, WALL-E experiments whatever its health, before any achievement: a known way that always fails
+will not save it, an untried one may (a sapling from sand, where water is drunk only with one in
+hand); with nothing here left to try, it explores."""
 MAX_IDLE = 8
 """Skills in a row that took no step (a go_to already facing its target) before a noop lets time pass."""
 SUDDEN_LOSS = 3
@@ -504,8 +508,8 @@ class AgentRun:
         """For each place or make that has only ever failed (at most STOCK_ROUNDS times over): more
         of every collected item than it was ever tried with (see :meth:`_stock_targets`), so that
         "it always fails" is put to a richer test (a table that costs four coal is not found by
-        trying it with the one coal a player happens to hold); for each source of drink or food that has only ever failed, what
-        :meth:`_stock_targets` names for it."""
+        trying it with the one coal a player happens to hold); for each source of drink or food
+        that has only ever failed, what :meth:`_stock_targets` names for it."""
         out: dict[str, int] = {}
         for action in self._stocking(planner):
             for item, n in self._stock_targets(action, planner).items():
