@@ -238,3 +238,31 @@ def test_the_aligner_suspects_the_tools_the_prior_names_for_each_kind_of_action(
     assert Aligner(default_prior(), given).config.bias.suspect_tools == {"collect": ("iron_sword",)}
     none = AlignConfig(bias=AlignConfig().bias.model_copy(update={"suspect_tools": {}}))
     assert Aligner(default_prior(), none).config.bias.suspect_tools == {}, "{} names no tools: every missing one is suspected"
+
+
+def test_a_selected_rule_that_explains_nothing_the_others_do_not_is_dropped():
+    # w805: "placing X fails where an X is on the map" was chosen for failures that the table's
+    # entailed need (it uses eight iron) explains as well once it joins; fresh data refuted it
+    from walle_asp.align import _without_redundant
+
+    rules = gate_text("""
+% r_place_table_lacks_iron_8: placing a table fails with fewer than 8 iron
+fails(r_place_table_lacks_iron_8,T) :- occurs(T,place(table)), count(T,iron,N), N < 8.
+% r_place_x_reachable_x: place(X) fails with reachable(X)
+fails(r_place_x_reachable_x,T) :- occurs(T,place(X)), holds(T,reachable(X)).
+% r_place_stone_lacks_stone_1: placing stone fails with fewer than 1 stone
+fails(r_place_stone_lacks_stone_1,T) :- occurs(T,place(stone)), count(T,stone,N), N < 1.
+""", "learnt.lp").rules
+    seen = [
+        Transition(id="t1", before=["has(iron,2)", "reachable(table)"], action="place(table)", success=False),
+        Transition(id="t2", before=["has(iron,3)", "reachable(table)"], action="place(table)", success=False),
+        Transition(id="t3", before=["reachable(stone)"], action="place(stone)", success=False),
+        Transition(id="t4", before=["has(iron,9)"], action="place(table)", success=True, after=["has(iron,1)"]),
+    ]
+    by_id = {r.id: r for r in rules}
+    selected = [by_id["r_place_x_reachable_x"], by_id["r_place_stone_lacks_stone_1"]]
+    sizes = {"r_place_x_reachable_x": 7, "r_place_stone_lacks_stone_1": 4}  # the inducer's weights
+    kept = {r.id for r in _without_redundant(list(rules), selected, seen, sizes)}
+    assert kept == {"r_place_table_lacks_iron_8", "r_place_stone_lacks_stone_1"}, "the heavier goes first: the stone rule explains t3 too"
+    alone = [r for r in rules if r.id != "r_place_stone_lacks_stone_1"]
+    assert {r.id for r in _without_redundant(alone, selected[:1], seen, sizes)} == {r.id for r in alone}, "t3 is its own"

@@ -224,6 +224,25 @@ def _entailed_needs(rules: Sequence[Rule]) -> list[tuple[Rule, str]]:
     return out
 
 
+def _without_redundant(rules: list[Rule], selected: Sequence[Rule], buffer: Sequence[Transition], sizes: dict[str, int]) -> list[Rule]:
+    """``rules`` without the selected failure rules that predict no failure the others do not: a
+    requirement a cost entails (added after selection) may explain what a selected rule was chosen
+    for, and a rule kept for nothing claims unseen ground for nothing (w805: "placing X fails where
+    an X is on the map" beside "placing a table fails with fewer than eight iron"). The heaviest
+    (see ``failures._weight``) goes first."""
+    if not selected:
+        return rules
+    fires = fire_table(RuleSet(rules=tuple(rules)), buffer).fires
+    failed = {t.id for t in buffer if not t.success}
+    keep = {r.id for r in rules}
+    for rule in sorted(selected, key=lambda r: (-sizes.get(r.id, 0), r.id)):
+        mine = fires.get(rule.id, frozenset()) & failed
+        others = set().union(*(fires[k] for k in keep if k != rule.id and k in fires))
+        if mine <= others:
+            keep.discard(rule.id)
+    return [r for r in rules if r.id in keep]
+
+
 def _effect_key(rule: Rule) -> tuple[str, str] | None:
     match = _EFFECT_KEY.match(rule.clause)
     return (match["action"], match["effect"]) if match else None
@@ -354,6 +373,7 @@ class Aligner:
             refuted = {r.id for r in report.rules if r.contradicts or r.refuted}
             entailed = [(need, cost) for need, cost in entailed if need.id not in refuted]
             rules += [need for need, _ in entailed]
+            rules = _without_redundant(rules, selected_rules, buffer, {p.rule.id: p.size for p in valid})
         final_report = check([self._ruleset(rules)], buffer, explain=False)
         wrong = {r.id for r in final_report.rules if (r.contradicts or r.refuted) and r.kind in ("effect", "may")}
         wrong |= {need.id for need, cost in entailed if cost in wrong}  # a requirement goes with its refuted cost
