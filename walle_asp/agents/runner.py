@@ -472,7 +472,7 @@ class AgentRun:
         facing = View.of(facts).facing
         out = []
         for action, richest in sorted(self.richest_failure.items()):
-            target = action[action.index("(") + 1 : -1] if "(" in action else None
+            target = _argument(action)
             if action.startswith(("collect(", "drink(")) and target not in reachable:
                 continue
             if action.startswith("place(") and facing not in DEFAULT_PLACEABLE:
@@ -498,7 +498,7 @@ class AgentRun:
 
     @staticmethod
     def _vital_source(action: str, planner: Planner) -> bool:
-        return action.startswith(("collect(", "drink(")) and any(action in planner.book.produces.get(v, {}) for v in ("drink", "food"))
+        return action.startswith(("collect(", "drink(")) and _produces_any(planner, action, ("drink", "food"))
 
     def _stocking(self, planner: Planner) -> list[str]:
         return [a for a in sorted(self.richest_failure)
@@ -525,11 +525,11 @@ class AgentRun:
         for action in self._stocking(planner):
             targets = self._stock_targets(action, planner)
             complete = bool(targets) and all(view.count(item) >= n for item, n in targets.items())
-            urgent = any(action in planner.book.produces.get(v, {}) for v in parched)
+            urgent = _produces_any(planner, action, parched)
             waited = urgent or self.env.step_count - self.stock_since.get(action, self.env.step_count) >= STOCK_PATIENCE
             if not complete and not (waited and action in self._retry(facts)):
                 continue
-            target = action[action.index("(") + 1 : -1]
+            target = _argument(action)
             if (action.startswith("make(") or (action.startswith("place(") and view.facing in planner.placeable)
                     or (action.startswith(("collect(", "drink(")) and view.has(f"reachable({target})"))):
                 self.stock_rounds[action] += 1
@@ -566,7 +566,7 @@ class AgentRun:
         for vital in ("drink", "food"):
             if _count(facts, vital) > PARCHED:
                 continue
-            here = [a for a in planner.book.produces.get(vital, {}) if "(" in a and a[a.index("(") + 1 : -1] in reachable]
+            here = [a for a in planner.book.produces.get(vital, {}) if _argument(a) in reachable]
             if here and all(a in planner.book.impossible or a in blocked for a in here):
                 out.append(vital)
         return out
@@ -575,7 +575,7 @@ class AgentRun:
         """What a ``parched`` player tries: a source of the vital that only ever failed, again now
         that more of something is held (see :meth:`_retry`), else an action on a reachable material
         not yet tried (it may be the source), else any other retry."""
-        sources = [a for a in self._retry(facts) if any(a in planner.book.produces.get(v, {}) for v in parched)]
+        sources = [a for a in self._retry(facts) if _produces_any(planner, a, parched)]
         if sources:
             action = rng.choice(sources)
             self._raise_richest(action, facts)
@@ -652,6 +652,16 @@ a failure reaches the cap in four rounds; rounds spent before any of it was held
 three rounds, spent before any coal was held, a table of four coal was never found)."""
 RETRIED = ("place", "make", "collect", "drink")
 """Kinds of action an experiment tries again after it has only ever failed."""
+
+
+def _argument(action: str) -> str | None:
+    """The argument of an action term (``collect(water)`` -> ``water``), None for one without."""
+    return action[action.index("(") + 1 : -1] if "(" in action else None
+
+
+def _produces_any(planner: Planner, action: str, items: Sequence[str]) -> bool:
+    """The planner believes ``action`` gives one of ``items``."""
+    return any(action in planner.book.produces.get(item, {}) for item in items)
 
 
 def _holdings(facts: Sequence[str]) -> Counter:
