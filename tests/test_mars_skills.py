@@ -336,6 +336,24 @@ def _nightfall(env) -> None:
     env.engine._update_time()
 
 
+def _watch_night(env, skills) -> tuple[list[bool], list[str]]:
+    """Two lists that fill as the skills run: for each primitive after which the player sleeps at
+    night, whether it is sealed in; and every primitive's name."""
+    sealed_asleep: list[bool] = []
+    done: list[str] = []
+    primitive = skills.primitive
+
+    def watch(name):
+        info = primitive(name)
+        done.append(name)
+        if skills._is_night() and env.player.sleeping:
+            sealed_asleep.append(skills._sealed())
+        return info
+
+    skills.primitive = watch
+    return sealed_asleep, done
+
+
 def test_shelter_digs_a_pocket_into_stone_closes_it_and_sleeps_sealed():
     env, skills = _skills(ground="sand", radius=6, vitals=9)
     _stone_block(env)
@@ -343,16 +361,7 @@ def test_shelter_digs_a_pocket_into_stone_closes_it_and_sleeps_sealed():
     _nightfall(env)
     skills.scene.observe(env)
     start = tuple(int(v) for v in env.player.pos)
-    sealed_at_night = []
-    primitive = skills.primitive
-
-    def watch(name):
-        info = primitive(name)
-        if skills._is_night() and env.player.sleeping:
-            sealed_at_night.append(skills._sealed())
-        return info
-
-    skills.primitive = watch
+    sealed_at_night, _ = _watch_night(env, skills)
     t = skills.run("shelter").transition
     assert t.success, t.feedback
     assert sealed_at_night and all(sealed_at_night), "slept, and only inside a closed pocket"
@@ -361,6 +370,33 @@ def test_shelter_digs_a_pocket_into_stone_closes_it_and_sleeps_sealed():
     dug = [(start[0] + dx, start[1]) for dx in (2, 3)]
     assert [world[c][0] for c in dug] == ["path", "path"], "two stones mined into the block"
     assert not skills._sealed(), "in the morning the way out is open again"
+
+
+def test_where_mining_stone_gives_no_stone_the_dug_pocket_is_shut_with_a_table():
+    # Mars's task world: stone gives a diamond, a table costs two: the pocket's two stones pay for its door
+    env, skills = _skills("task", ground="sand", radius=6, vitals=9)
+    _stone_block(env)
+    give(env, energy=5)
+    _nightfall(env)
+    skills.scene.observe(env)
+    slept_sealed, done = _watch_night(env, skills)
+    t = skills.run("shelter").transition
+    assert t.success, t.feedback
+    assert slept_sealed and all(slept_sealed), "the table shut the pocket, and the player slept in it"
+    assert "place_table" in done[:12] and "noop" not in done[: done.index("place_table")], "shut as soon as dug, not once something came"
+
+
+def test_a_nook_left_open_is_left_when_drink_runs_out_in_it():
+    env, skills = _skills(ground="sand", radius=6, vitals=9)
+    give(env, drink=2, energy=9)
+    _nightfall(env)
+    skills.scene.observe(env)
+    assert not skills._sealed() and skills._burrow_site() is None, "open sand: nothing to dig or build"
+    t = skills.run("shelter").transition
+    assert t.success and t.feedback == "shelter: left the open nook for drink", t.feedback
+    assert env.player.inventory["drink"] == 1 and skills._is_night(), "left at night, at one drink"
+    t = skills.run("shelter", max_steps=60).transition
+    assert "left" not in t.feedback, "already that low when it began: the nook is kept"
 
 
 def test_with_no_stone_to_place_a_pocket_is_shut_with_a_table_only_when_the_player_can_mine_its_way_out():

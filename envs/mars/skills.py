@@ -59,6 +59,9 @@ NOOK_RADIUS = 12
 POCKET = 4
 """A shelter is sealed when the open cells linked to the player's number at most this, none held."""
 MORNING_WAIT = 60
+LEAVE_AT = 1
+"""A shelter that could not be shut is left when drink or food falls to this during the night:
+awake, the night costs some four of each, and the agent may drink and come back."""
 SHOOTER_RANGE = 5
 """How far along its row or column a skeleton is gone for while the shelter is not sealed."""
 BUILD_RADIUS = 3
@@ -305,14 +308,22 @@ class Skills:
         the fewest open sides, wall up what stones (or a table, see :meth:`_door`) and the trick of
         stepping out and back allow (a move turns the player), fight what comes through the last
         opening, and wall that too once its attacker is dead. Sleep only when sealed in, and again
-        whenever woken there (asleep, hunger and thirst cost half as much health). Success: alive
-        when the night is over."""
+        whenever woken there (asleep, hunger and thirst cost half as much health). A nook left open
+        is left when drink or food falls to LEAVE_AT in it. Success: alive when the night is over
+        (or the nook is left)."""
         before, observation = self._snapshot()
         if not self._is_night():
             return before, observation, "shelter", False, "shelter: it is not night", False
         self._take_cover()
         waited = 0
+        inv = self.env.player.inventory
+        start = {v: inv[v] for v in ("drink", "food")}
+        left_for = None
         while (self._is_night() or (self._creatures_near() and waited < MORNING_WAIT)) and not self.env.done and self._left() > 0:
+            left_for = next((v for v, n in start.items() if inv[v] <= LEAVE_AT < n), None)
+            if left_for is not None and not self._sealed():
+                break
+            left_for = None
             waited += 0 if self._is_night() else 1
             enemy = self._adjacent_creature()
             if enemy is not None:
@@ -325,10 +336,15 @@ class Skills:
                 while self.env.player.sleeping and not self.env.done and self._left() > 0:
                     self.primitive("noop")
             else:
-                self.primitive("noop")
+                steps = self.env.step_count
+                if not self._sealed():
+                    self._wall_up()  # what mining the pocket gave may shut it (a table of diamonds)
+                if self.env.step_count == steps:
+                    self.primitive("noop")
         self._unwall()
         alive = not self.env.done or self.env.step_count >= self.env.engine.length
-        return before, observation, "shelter", alive and not self.env.player.health <= 0, f"shelter: {'survived the night' if alive else 'died'}", True
+        outcome = "died" if not alive else f"left the open nook for {left_for}" if left_for else "survived the night"
+        return before, observation, "shelter", alive and not self.env.player.health <= 0, f"shelter: {outcome}", True
 
     def _take_cover(self) -> None:
         """Dig in where stone allows (:meth:`_burrow`), else build a pocket of placed stones
@@ -689,7 +705,7 @@ class Skills:
     def _burrow(self, entrance: tuple[int, int], direction: str) -> bool:
         """Walk to ``entrance`` (fighting a creature in the way), mine two stones in ``direction``
         stepping in after each, step back one (a move turns the player toward the entrance) and
-        place a stone on it. True when in the pocket, even if not yet closed (the night's watch
+        shut it (a stone, else a table: see :meth:`_door`). True when in the pocket, even if not yet closed (the night's watch
         fights what comes and walls it up); False when the world does not let it happen."""
         back = OPPOSITE[direction]
         dx, dy = DIRECTIONS[direction]
@@ -724,8 +740,9 @@ class Skills:
                 break
         if self.scene.pos == pocket[1] and not self.env.done and self._left() > 2:
             self.primitive(f"move_{back}")
-            if self.env.player.inventory["stone"] > 0 and self._facing() == back and self.scene.pos == pocket[0]:
-                self.primitive("place_stone")
+            door = self._door(back) if self._facing() == back and self.scene.pos == pocket[0] else None
+            if door is not None:
+                self.primitive(door)
         return self.scene.pos in pocket
 
     # ------------------------------------------------------------------ navigation

@@ -5,7 +5,9 @@ The planner is the agent's proposer (in the paper, an LLM; here a planner that b
 achievement not yet unlocked into a goal, chains backwards through what it believes an action
 needs (items, stations nearby, a target in reach) and what produces each item, and proposes the
 first action of the cheapest chain. Survival comes first when a vital runs low, from what is in
-reach however dear (with no cow in reach, a sapling planted and its plant eaten when ripe).
+reach however dear (with no cow in reach, a sapling planted and its plant eaten when ripe); at
+dusk drink and food are topped up from a source near by, at night the shelter comes first unless a
+vital is at its end, and out of energy the player sleeps before a vital that is not.
 
 Goals: ``have(I, n)`` (hold at least n of item I), ``do(A)`` (an action), ``near(S)`` (a station
 in the 3x3 square). The plan cost is a rough count of skills, with travel and chance folded in; it
@@ -39,6 +41,14 @@ PLANT_GROUND = ("grass",)
 RIPENING_WAIT = 10
 """The cost of waiting by a plant in view that is not yet ripe (it ripens by itself; a plant
 remembered out of view is walked back to, it may have ripened since)."""
+DUSK_LOW = {"drink": 7, "food": 6}
+"""At dusk (see ``Planner.dusk``) a vital at or below this is topped up from a source within
+DUSK_REACH: the night is spent in a nook, and where no stone walls it up the player waits awake
+through it, a hundred steps that cost some four drink and food."""
+DUSK_REACH = 30.0
+NIGHT_LOW = 1
+"""At night a vital at or below this is topped up from a source within DUSK_REACH before the
+shelter (which leaves a nook it could not shut when one falls this low: see the shelter skill)."""
 
 
 @dataclass(frozen=True)
@@ -99,6 +109,8 @@ class Planner:
     asked: set[str] = field(default_factory=set)
     stock: dict[str, int] = field(default_factory=dict)
     """Items to hold at least so many of, besides the achievements' own needs (an experiment's)."""
+    dusk: bool = False
+    """Set by the agent's loop: night falls within a few steps."""
     _reach_only: bool = field(default=False, init=False, repr=False)
 
     def observe(self, action: str, success: bool, gained: Iterable[str]) -> None:
@@ -163,15 +175,30 @@ class Planner:
                 if view.has(f"facing({enemy})") or view.has(f"reachable({enemy})"):
                     return Step(action, 2, "survive: defend")
         if view.has("night") and "shelter" not in self._blocked:
+            for vital in ("drink", "food"):
+                if view.count(vital) <= NIGHT_LOW:
+                    step = self._top_up(view, vital)
+                    if step is not None and step.cost <= DUSK_REACH:
+                        return Step(step.action, step.cost, f"survive: {vital} at night")
             return Step("shelter", 1, "survive: the night")
+        tired = view.count("energy") <= 1 and not view.has("night") and "sleep" not in self.book.impossible and "sleep" not in self._blocked
         for vital in ("drink", "food"):
-            if view.count(vital) <= self.low:
-                step = self._in_reach(lambda: self._solve(view, f"have({vital},{view.count(vital) + 1})", frozenset(), 0))
-                if step is not None and step.action not in ("", EXPLORE):
-                    return Step(step.action, step.cost, f"survive: {vital}")
-        if view.count("energy") <= 1 and not view.has("night") and "sleep" not in self.book.impossible and "sleep" not in self._blocked:
+            low = view.count(vital) <= self.low
+            if low or (self.dusk and view.count(vital) <= DUSK_LOW[vital]):
+                step = self._top_up(view, vital)
+                if step is None or not (low or step.cost <= DUSK_REACH):
+                    continue
+                if tired and (view.count(vital) > NIGHT_LOW or step.cost > DUSK_REACH):
+                    continue  # out of energy, health drains now: asleep it drains at half the rate
+                return Step(step.action, step.cost, f"survive: {vital}" if low else f"survive: {vital} before the night")
+        if tired:
             return Step("sleep", 1, "survive: energy")
         return None
+
+    def _top_up(self, view: View, vital: str) -> Step | None:
+        """The first step toward one more of ``vital`` from what is in reach (None: nothing is)."""
+        step = self._in_reach(lambda: self._solve(view, f"have({vital},{view.count(vital) + 1})", frozenset(), 0))
+        return None if step is None or step.action in ("", EXPLORE) else step
 
     def _in_reach(self, solve: Callable[[], Step | None]) -> Step | None:
         """``solve()`` over the ways that need nothing not yet found (a vital running low is topped

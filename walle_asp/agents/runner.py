@@ -48,6 +48,8 @@ FRONTIER_STEPS = 8
 BLOCK_STEPS = 40
 SAFE_HEALTH = 5
 """Experiments (actions tried only to learn what they do) wait until health is at least this."""
+DUSK = 30
+"""Steps before nightfall from which the planner tops up drink and food (``Planner.dusk``)."""
 PARCHED = 1
 """At or below this drink (or food), with every source of it in reach believed impossible or given
 up, WALL-E experiments whatever its health, before any achievement: a known way that always fails
@@ -260,6 +262,7 @@ class AgentRun:
 
     def episode(self, index: int) -> EpisodeResult:
         from ..envs.mars.explore import episode_seed
+        from ..envs.mars.state import steps_to_night
 
         start = time.perf_counter()
         learn_before = self.learn_seconds
@@ -291,6 +294,7 @@ class AgentRun:
             curious = can_experiment and (health >= SAFE_HEALTH or bool(parched))
             if isinstance(planner, Planner):
                 planner.stock = self._stock_for_retries(planner) if curious else {}
+                planner.dusk = 0 < steps_to_night(now, DUSK) <= DUSK
             retry = self._achievement_retry(facts, planner, parched) if curious else None
             why = "again, with more"
             if retry is None and curious and isinstance(planner, Planner):
