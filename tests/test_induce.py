@@ -472,3 +472,21 @@ def test_more_than_one_of_an_item_the_action_does_not_use_up_weighs_more_than_a_
         T(46, ["has(sapling,1)", "has(diamond,4)"], "drink(water)", True),
     ]
     _assert_lighter(water + [plant, table], "drink(water)", "r_drink_water_lacks_sapling_1", "r_drink_water_lacks_diamond_2")
+
+
+def test_a_station_missing_nearby_weighs_more_for_an_action_that_makes_nothing():
+    # survival_task: water is drunk only with a sapling in hand, and the sapling comes from sand:
+    # every drink stood by sand, so "fails away from sand" explained the failures as well as "fails
+    # with no sapling", and won; stations serve makes, and a drink makes nothing
+    made = T(50, ["has(wood,1)", "near(table)"], "make(wood_pickaxe)", True, ["has(wood_pickaxe,1)", "near(table)"])
+    table = T(51, ["has(wood,2)", "facing(grass)"], "place(table)", True, ["has(wood,0)", "facing(table)"])
+    plant = T(52, ["has(sapling,2)", "facing(grass)"], "place(plant)", True, ["has(sapling,1)", "facing(plant)"])
+    water = [
+        T(53, ["has(wood_pickaxe,1)"], "drink(water)", False),
+        T(54, [], "drink(water)", False),
+        T(57, ["has(wood,1)"], "drink(water)", False),
+        T(58, ["has(wood_pickaxe,1)", "near(table)"], "drink(water)", False),
+        T(55, ["has(sapling,1)", "near(sand)"], "drink(water)", True),
+        T(56, ["has(sapling,1)", "near(sand)", "has(wood_pickaxe,1)"], "drink(water)", True),
+    ]
+    _assert_lighter(water + [made, table, plant], "drink(water)", "r_drink_water_lacks_sapling_1", "r_drink_water_no_near_sand")

@@ -705,8 +705,9 @@ class Skills:
     def _burrow(self, entrance: tuple[int, int], direction: str) -> bool:
         """Walk to ``entrance`` (fighting a creature in the way), mine two stones in ``direction``
         stepping in after each, step back one (a move turns the player toward the entrance) and
-        shut it (a stone, else a table: see :meth:`_door`). True when in the pocket, even if not yet closed (the night's watch
-        fights what comes and walls it up); False when the world does not let it happen."""
+        shut it (a stone, else a table: see :meth:`_door`). True when in the pocket, even if not
+        yet closed (the night's watch fights what comes and walls it up); False when the world does
+        not let it happen."""
         back = OPPOSITE[direction]
         dx, dy = DIRECTIONS[direction]
         pocket = ((entrance[0] + dx, entrance[1] + dy), (entrance[0] + 2 * dx, entrance[1] + 2 * dy))

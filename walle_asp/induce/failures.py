@@ -191,7 +191,10 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     blames something being nearby (what is near seldom stops an action, and grass is near almost
     everywhere: of "fails near grass" and "fails with no furnace near", the second); plus one when
     it blames something missing nearby that the player was never seen to put down, once something
-    was (of "no furnace near" and "no diamond near", the station the player places); plus one when
+    was (of "no furnace near" and "no diamond near", the station the player places), three (a
+    literal's worth) when the action is not one seen to make a tool (of "water fails away from sand"
+    and "water fails with no sapling", where every drink stood by the sand that gave the sapling,
+    the second); plus one when
     it reads what is faced for an action no success of which changed it (a make takes nothing from
     the cell in front: of "fails facing diamond" and "fails with no furnace near", the second); plus
     one when an action that gives a tool is said to need another tool (tools are made of materials
@@ -216,6 +219,8 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     unfaced = any(lit.family == "absent" and lit.subject.startswith("facing(") for lit in literals)
     crowded = any(lit.family == "holds" and lit.subject.startswith("near(") for lit in literals)
     unplaced = bool(roles.placed) and any(lit.family == "absent" and lit.subject.startswith("near(") and lit.subject[5:-1] not in roles.placed for lit in literals)
+    makes_nothing = bool(roles.makers) and action_name is not None and action_name not in roles.makers
+    unplaced_weight = (3 if makes_nothing else 1) * unplaced  # stations serve makes
     blind = (
         action_name is not None and roles.facing_actions is not None and action_name not in roles.facing_actions
         and any(lit.family in ("holds", "absent") and lit.subject.startswith("facing(") for lit in literals)
@@ -224,7 +229,7 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     timed = any(lit.family in ("holds", "absent") and lit.subject == "night" for lit in literals)
     return (
         3 * (1 if suspects and literals else len(literals)) + (0 if literals and entailed else 1)
-        + unused_resource + raw + overasks + hoards + reads_weak + vital + excess + unfaced + crowded + unplaced + blind + tool_for_tool + timed
+        + unused_resource + raw + overasks + hoards + reads_weak + vital + excess + unfaced + crowded + unplaced_weight + blind + tool_for_tool + timed
     )
 
 
