@@ -467,3 +467,85 @@ def test_the_explorer_farms_only_where_plants_feed():
     explorer = Explorer(starving, seed=0, steps=400)
     explorer._begin(0)
     assert explorer._farm({"grass"}) is None
+
+
+def test_with_nothing_known_that_gives_drink_the_explorer_eats_what_is_in_reach_before_it_looks():
+    from test_mars_support import spawn
+
+    ex = importlib.import_module("walle_asp.envs.mars.explore")
+
+    explorer = _staged_explorer(ground="grass", radius=6, vitals=9)
+    inventory = explorer.env.player.inventory
+    assert "water" not in explorer.scene.known
+    inventory["drink"] = 3
+    assert explorer._survival() == ex.Seek("water")
+    inventory["food"] = 3
+    spawn(explorer.env, "cow", (2, 0))
+    explorer.scene.observe(explorer.env)
+    assert explorer._survival() == "eat(cow)", "food in reach before a search for water"
+
+
+def test_out_of_energy_the_explorer_sleeps_before_it_searches():
+    ex = importlib.import_module("walle_asp.envs.mars.explore")
+
+    explorer = _staged_explorer(ground="grass", radius=6, vitals=9)
+    inventory = explorer.env.player.inventory
+    inventory["drink"], inventory["energy"] = 3, 2
+    assert explorer._survival() == "sleep", "energy is the lowest vital: it drains health as thirst does"
+    inventory["drink"], inventory["energy"] = 2, 3
+    assert explorer._survival() == ex.Seek("water"), "drink is lower: the search comes first"
+
+
+def test_at_night_a_vital_at_its_end_is_mended_before_the_shelter():
+    from test_mars_support import put
+
+    explorer = _staged_explorer(ground="grass", radius=6, vitals=9)
+    put(explorer.env, (2, 0), "water")
+    explorer.scene.observe(explorer.env)
+    explorer.env.engine.step_count = 240
+    explorer.env.engine._update_time()
+    assert explorer.night_danger
+    explorer.env.player.inventory["drink"] = 5
+    assert explorer._survival() == "shelter"
+    explorer.env.player.inventory["drink"] = 1
+    assert explorer._survival() == "drink(water)", "a night in a nook at drink 1 ends at drink 0"
+
+
+def test_where_a_cow_quenches_a_thirsty_explorer_eats_one_in_reach():
+    from test_mars_support import spawn, stage
+
+    from walle_asp.envs.mars.explore import Explorer
+
+    world = load_world("default")
+    cow = world.npc_objects["cow"].model_copy(update={"inc_thirst_func": 1})
+    quenching = world.model_copy(update={"npc_objects": {**world.npc_objects, "cow": cow}})
+    for source, expected in ((world, None), (quenching, "eat(cow)")):
+        explorer = Explorer(source, seed=0, steps=1000)
+        explorer._begin(0)
+        stage(explorer.env, ground="grass", radius=6, vitals=9)
+        explorer.env.player.inventory["drink"] = 3
+        spawn(explorer.env, "cow", (2, 0))
+        explorer.scene.reset()
+        explorer.scene.observe(explorer.env)
+        step = explorer._survival()
+        assert (step if step == "eat(cow)" else None) == expected, (source.name, step)
+
+
+def test_a_thirsty_explorer_tunnels_to_water_seen_behind_stone():
+    from test_mars_support import put
+
+    ex = importlib.import_module("walle_asp.envs.mars.explore")
+
+    explorer = _staged_explorer(ground="grass", radius=7, vitals=9)
+    env = explorer.env
+    for x in range(2, 7):
+        for y in range(-2, 3):
+            put(env, (x, y), "stone")
+    put(env, (4, 0), "water")
+    explorer.scene.observe(env)
+    assert "water" in explorer.scene.known and "water" not in explorer._reachable()
+    env.player.inventory["drink"] = 3
+    assert not isinstance(explorer._survival(), ex.Dig), "no pickaxe: stone cannot be mined"
+    env.player.inventory["wood_pickaxe"] = 1
+    px, py = explorer.scene.pos
+    assert explorer._survival() == ex.Dig("water", ((px + 1, py), (px + 2, py), (px + 3, py)))

@@ -49,7 +49,7 @@ from . import recipes
 from .engine import DIRECTIONS
 from .env import MarsEnv
 from .scene import MOVE_ORDER, Beliefs, Scene
-from .skills import CREATURES, Skills
+from .skills import CREATURES, LEAVE_AT, Skills
 from .state import NIGHT_BELOW, facing_of, steps_to_night
 from .world import MAKEABLE, MATERIALS, PLACEABLE, World, load_world
 
@@ -81,6 +81,9 @@ WEAK = 4
 """At or below this health the explorer steps away from threats rather than fight them."""
 THIRSTY = 2
 """At or below this drink, a source that hurts is drunk when none that does not is known."""
+TIRED = 3
+"""At or below this energy the explorer sleeps where nothing hostile is in view (before looking
+for food or water when energy is the lowest vital)."""
 DUSK = 30
 DUSK_DRINK = 7
 DUSK_FOOD = 6
@@ -562,7 +565,8 @@ class Explorer:
     def _survival(self) -> str | None:
         inv = self.env.player.inventory
         night = self.env.engine.daylight < NIGHT_BELOW
-        if night and self.night_danger and self.shelter_failed_at != self.env.engine.step_count // 50:
+        shelter = night and self.night_danger and self.shelter_failed_at != self.env.engine.step_count // 50
+        if shelter and min(inv["drink"], inv["food"]) > LEAVE_AT:
             return "shelter"
         reachable = self._reachable()
         threats = self._threats_close()
@@ -581,32 +585,43 @@ class Explorer:
             return f"make({sword})"
         to_night = steps_to_night(self.env.engine.step_count, PREPARE) if self.night_danger else PREPARE + 1
         dusk = 0 < to_night <= DUSK
+        seek = None
         if inv["drink"] <= (DUSK_DRINK if dusk else LOW):
             sources = self._drink_sources() or (self._drink_sources(harmful=True) if inv["drink"] <= THIRSTY and inv["health"] > WEAK else [])
             for material in sources:
                 if material in reachable and not self._short_for(material):
                     return self._collect_action(material)
+            for kind in self._food_sources(thirst=True):
+                if ("ripe_plant" if kind == "plant" else kind) in reachable:
+                    return self._eat(kind)
             for material in sources:
                 short = self._short_for(material)
                 if short and inv["drink"] <= LOW:
                     step = self._gather(short, depth=0)
                     if step is not None and not _exploring(step):
                         return step
+            seen = [m for m in sources if m in self.scene.known and not self._short_for(m)]
+            if inv["drink"] <= LOW and seen and not set(seen) & reachable and self._expected("collect(stone)"):
+                found = self._tunnel_path(seen)  # seen behind stone (lava in a cave)
+                if found is not None:
+                    return Dig(found[1], found[0])
             if inv["drink"] <= LOW and sources and not set(sources) & self.scene.known:
-                return Seek(sources[0])  # nothing that gives drink seen yet
+                seek = Seek(sources[0])  # nothing that gives drink seen yet: food in reach first
         if inv["food"] <= (DUSK_FOOD if dusk else LOW):
             for target in self._food_sources():
-                aim = "ripe_plant" if target == "plant" else target
-                if aim in reachable:
-                    plan = self.scene.plan(aim) if aim in CREATURES else None
-                    if plan is not None and len(plan.moves) > CHASE:
-                        return Walk(plan.moves[: len(plan.moves) - CHASE // 2], f"eat({target})")  # too far to chase: walk near first
-                    return f"eat({target})"
-            if inv["food"] <= LOW:
-                farm = self._farm(reachable)
-                if farm is not None:
-                    return farm
-        if inv["energy"] <= 3 and not (set(self.scene.visible.values()) & {"zombie", "skeleton"}):
+                if ("ripe_plant" if target == "plant" else target) in reachable:
+                    return self._eat(target)
+        if self._tired_most():
+            return "sleep"  # before a search: out of energy, health drains as it does without food
+        if inv["food"] <= LOW:
+            farm = self._farm(reachable)
+            if farm is not None:
+                return farm
+        if seek is not None:
+            return seek
+        if shelter:
+            return "shelter"  # a vital at its end and nothing to mend it: the night is waited out
+        if inv["energy"] <= TIRED and not (set(self.scene.visible.values()) & {"zombie", "skeleton"}):
             return "sleep"
         if 0 < to_night <= PREPARE:
             stones = self._stones_for_the_night(to_night)
@@ -614,6 +629,16 @@ class Explorer:
                 return stones
             return self._to_shelter(to_night)
         return None
+
+    def _tired_most(self) -> bool:
+        """Energy is low and no higher than food or drink, and sleep is safe: no zombie or skeleton
+        in view (none close enough to hurt, once energy is at its last point)."""
+        inv = self.env.player.inventory
+        if inv["energy"] > min(TIRED, inv["food"], inv["drink"]):
+            return False
+        if inv["energy"] <= 1:
+            return not self._threats_close()
+        return not set(self.scene.visible.values()) & {"zombie", "skeleton"}
 
     def _to_shelter(self, to_night: int) -> Walk | str | None:
         """At dusk, a walk to where the night's shelter can dig in, timed to arrive DUSK_WAIT steps
@@ -732,12 +757,23 @@ class Explorer:
                 return self._collect_action(material)
         return None
 
-    def _food_sources(self) -> list[str]:
+    def _food_sources(self, thirst: bool = False) -> list[str]:
+        """What can be eaten for food (for drink, if ``thirst``: in some worlds a cow quenches)
+        without harm."""
         out = []
         for kind, spec in self.world.npc_objects.items():
-            if spec.eatable and spec.inc_food_func > 0 and spec.eat_health_damage_func >= 0:
+            gain = spec.inc_thirst_func if thirst else spec.inc_food_func
+            if spec.eatable and gain > 0 and spec.eat_health_damage_func >= 0:
                 out.append(kind)
         return sorted(out)
+
+    def _eat(self, target: str) -> str | Walk:
+        """Eat ``target`` (in reach): a creature too far to chase is walked near first."""
+        aim = "ripe_plant" if target == "plant" else target
+        plan = self.scene.plan(aim) if aim in CREATURES else None
+        if plan is not None and len(plan.moves) > CHASE:
+            return Walk(plan.moves[: len(plan.moves) - CHASE // 2], f"eat({target})")
+        return f"eat({target})"
 
     def _probe(self) -> str:
         reachable = sorted(self._reachable())
