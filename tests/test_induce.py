@@ -43,8 +43,10 @@ def test_no_verdict_from_too_few_failures_of_an_action_never_seen_to_work():
     few = [T(1, ["has(wood,1)"], "make(iron_pickaxe)", False), T(2, ["has(wood,2)"], "make(iron_pickaxe)", False)]
     assert failure_candidates(few) == []
     more = few + [T(3, [], "make(iron_pickaxe)", False)]
-    assert "r_make_iron_pickaxe_always" in ids(failure_candidates(more))
-    assert failure_candidates(more, ModeBias(min_unexplained=4)) == []
+    assert failure_candidates(more) == [], "no tool is known: that every tool was held is no evidence"
+    armed = [T(i, ["has(wood_pickaxe,1)"], "collect(coal)", False) for i in range(4, 7)]
+    assert "r_collect_coal_always" in ids(failure_candidates(armed + [MAKE_PICKAXE], actions=["collect(coal)"]))
+    assert failure_candidates(armed + [MAKE_PICKAXE], ModeBias(min_unexplained=4), actions=["collect(coal)"]) == []
 
 
 def test_stochastic_failures_are_never_claimed():
@@ -490,3 +492,21 @@ def test_a_station_missing_nearby_weighs_more_for_an_action_that_makes_nothing()
         T(56, ["has(sapling,1)", "near(sand)", "has(wood_pickaxe,1)"], "drink(water)", True),
     ]
     _assert_lighter(water + [made, table, plant], "drink(water)", "r_drink_water_lacks_sapling_1", "r_drink_water_no_near_sand")
+
+
+def test_for_an_action_the_prior_names_no_requirement_for_every_suspect_stays():
+    # survival_task: water needs a sapling; every drink seen to work also held an iron sword
+    make_sword = T(30, ["has(wood,1)", "has(iron,1)", "near(table)"], "make(iron_sword)", True, ["has(iron_sword,1)", "near(table)"])
+    plant = T(31, ["has(sapling,1)", "facing(grass)"], "place(plant)", True, ["facing(plant)"])
+    drinks = [
+        T(1, ["has(sapling,1)", "has(iron_sword,1)", "facing(water)"], "drink(water)", True, ["has(sapling,1)", "has(iron_sword,1)", "has(drink,1)", "facing(water)"]),
+        T(2, ["facing(water)"], "drink(water)", False),
+    ]
+    data = drinks + [make_sword, plant]
+    both = "r_drink_water_lacks_iron_sword_1_lacks_sapling_1"
+    named = ModeBias(suspect_tools={"collect": ("wood_pickaxe",)})
+    cands = ids(failure_candidates(data, named, actions=["drink(water)"]))
+    assert both in cands and "r_drink_water_lacks_iron_sword_1" not in cands, cands
+    believed = ModeBias(suspect_tools={"collect": ("wood_pickaxe",), "drink": ()})
+    assert ids(failure_candidates(data, believed, actions=["drink(water)"])) == ["r_drink_water_lacks_iron_sword_1"], "a kind the prior has beliefs about: the tool first"
+    assert ids(failure_candidates(data, ModeBias(), actions=["drink(water)"])) == ["r_drink_water_lacks_iron_sword_1"], "no prior given: as before"

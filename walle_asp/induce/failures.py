@@ -249,7 +249,7 @@ def _consumed(views: Sequence[StateView], transitions: Sequence[Transition], idx
     return {item: next(iter(ds)) for item, ds in amounts.items() if len(ds) == 1}
 
 
-def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: dict[str, int], bias: ModeBias, roles: ItemRoles = ItemRoles(), maker: bool = False) -> list[tuple[tuple[Literal, ...], int, bool]]:
+def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: dict[str, int], bias: ModeBias, roles: ItemRoles = ItemRoles(), maker: bool = False, kind: str | None = None) -> list[tuple[tuple[Literal, ...], int, bool]]:
     """One-literal bodies; where several explain exactly the same few failures (fewer than
     ``decisive_support``) and no success tells them apart by what it used up, their conjunction
     instead: the data cannot tell which one is the cause, and the most specific rule claims
@@ -257,7 +257,11 @@ def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: d
     missing item no action used up), the conjunction is of those alone: a missing tool is the
     likelier cause than a missing resource or what happened to be nearby. For an action that gives
     a tool (``maker``), the stations missing nearby that the player puts down come first: tools are
-    made of materials at stations, and a tool made earlier is held there by chance."""
+    made of materials at stations, and a tool made earlier is held there by chance. For an action
+    ``kind`` the prior names no requirement for (``bias.suspect_tools`` given and without it:
+    drinking needs nothing), no kind of item is likelier than another, and every suspect stays
+    (in ``survival_task`` water needs a sapling, and every drink seen to work also held an iron
+    sword: "not without an iron sword" kept the player from the very drink that would tell)."""
     by_cover: dict[int, list[Literal]] = defaultdict(list)
     for lit in alone:
         by_cover[cover[lit][0]].append(lit)
@@ -267,7 +271,11 @@ def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: d
         if len(group) > 1 and pos.bit_count() < bias.decisive_support and not entailed:
             lacking = [lit for lit in group if lit.family == "lacks"]
             stations = [lit for lit in group if lit.family == "absent" and lit.subject.startswith("near(") and lit.subject[5:-1] in roles.placed] if maker else []
-            group = stations or [lit for lit in lacking if lit.subject in roles.tools] or [lit for lit in lacking if lit.subject not in roles.spent] or group
+            believed = bias.suspect_tools is None or kind is None or kind in bias.suspect_tools
+            if believed:
+                group = stations or [lit for lit in lacking if lit.subject in roles.tools] or [lit for lit in lacking if lit.subject not in roles.spent] or group
+            else:
+                group = stations or group
             group = sorted(group, key=lambda lit: lit.sort_key)[: bias.max_specific_literals]
             out.append((tuple(group), pos, True))
         else:
@@ -275,7 +283,7 @@ def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: d
     return out
 
 
-def _enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker=False) -> list[tuple[tuple[Literal, ...], int, bool]]:
+def _enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker=False, kind=None) -> list[tuple[tuple[Literal, ...], int, bool]]:
     """Bodies of one and two literals from the mode bias that explain failures of one action."""
     found: list[tuple[tuple[Literal, ...], int, bool]] = []
     lits = candidate_literals(views, [idx[p] for p in fail_pos], bias, items, roles.drifting)
@@ -290,7 +298,7 @@ def _enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items,
         return p >= bias.min_support and p >= min_precision * (p + n)
 
     alone = [lit for lit in lits if precise(*cover[lit])]
-    found.extend(_specific_where_ambiguous(alone, cover, consumed, bias, roles, maker))
+    found.extend(_specific_where_ambiguous(alone, cover, consumed, bias, roles, maker, kind))
     if bias.max_literals >= 2 and ok_mask:
         rest = [lit for lit in lits if lit not in set(alone) and cover[lit][1]]
         rest.sort(key=lambda lit: (-cover[lit][0].bit_count(), lit.sort_key))
@@ -311,7 +319,10 @@ def _missing_tools(views, fail_idx, fail_mask, roles: ItemRoles, bias: ModeBias,
     suspects (it fails until one of them is held); of those, the ones the bias names for the
     action's ``kind`` when any is missing (grass that needs an iron tool: the pickaxe, not the
     sword). Only once every tool has been held at some failure (none missing at all) is it
-    condemned outright ("always fails"): until then it may be a tool the player never brought."""
+    condemned outright ("always fails"): until then it may be a tool the player never brought.
+    Where no tool is known at all, nothing is condemned: that every tool was held is then no
+    evidence (in ``survival_task`` a table costs four coal, nothing can be made before it, and
+    "placing a table always fails" kept the player from every make of the run)."""
     missing = [Literal("lacks", tool, 1) for tool in sorted(roles.tools) if all(views[i].counts.get(tool, 0) < 1 for i in fail_idx)]
     suspects = (bias.suspect_tools or {}).get(kind, ())
     missing = [lit for lit in missing if lit.subject in suspects] or missing
@@ -351,13 +362,13 @@ def failure_candidates(
         enumerate_bodies = True
         if ok_mask == 0:
             found = _missing_tools(views, [idx[p] for p in fail_pos], fail_mask, roles, bias, name)
-            if not found and len(fail_pos) >= bias.min_unexplained:
+            if not found and len(fail_pos) >= bias.min_unexplained and roles.tools:
                 found.append(((), fail_mask, False))
             else:
                 # a make never seen to succeed: a station missing nearby is as likely as a tool
                 enumerate_bodies = bool(found) and maker
         if enumerate_bodies:
-            found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker))
+            found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker, name))
         weighed = [(literals, pos, _weight(literals, consumed, roles, suspects, bias.weak_fluent_names, name)) for literals, pos, suspects in found]
         weighed.sort(key=lambda f: (-f[1].bit_count(), f[2], [lit.sort_key for lit in f[0]]))
         argument = _argument(action) if bias.lift else None
