@@ -67,7 +67,9 @@ class ModeBias(BaseModel):
     """Per action kind (``collect``), the tools its requirements are about, as the prior knows them
     (mining needs pickaxes): of the tools missing at every failure of an action of that kind never
     seen to work, only these are suspected, when any of them is missing (see
-    ``failures._missing_tools``). A kind not named: every missing tool is a suspect. None (not
+    ``failures._missing_tools``). A kind not named: every missing tool is a suspect, and where a
+    few failures leave several suspects none is preferred to another, a tool or otherwise (the
+    prior believes the kind needs nothing; see ``failures._specific_where_ambiguous``). None (not
     given): the aligner fills it from the prior's requirement rules; ``{}`` names none."""
 
     @classmethod
