@@ -304,18 +304,25 @@ def test_before_a_tool_is_made_the_explorer_looks_for_materials_never_tried_with
     assert explorer._last_chance("collect(tree)") == "collect(tree)", "only before a tool is made"
 
 
-def test_the_explorer_tunnels_through_stone_to_a_material_seen_out_of_reach_and_tries_it():
+def _behind_stone(material: str):
+    """A staged explorer on grass with a block of stone two to six cells to its right and
+    ``material`` inside it, four cells away: seen, out of reach."""
     from test_mars_support import put
 
-    ex = importlib.import_module("walle_asp.envs.mars.explore")
-
     explorer = _staged_explorer(ground="grass", radius=7, vitals=9)
-    env = explorer.env
     for x in range(2, 7):
         for y in range(-2, 3):
-            put(env, (x, y), "stone")
-    diamond = put(env, (4, 0), "diamond")
-    explorer.scene.observe(env)
+            put(explorer.env, (x, y), "stone")
+    cell = put(explorer.env, (4, 0), material)
+    explorer.scene.observe(explorer.env)
+    return explorer, cell
+
+
+def test_the_explorer_tunnels_through_stone_to_a_material_seen_out_of_reach_and_tries_it():
+    ex = importlib.import_module("walle_asp.envs.mars.explore")
+
+    explorer, diamond = _behind_stone("diamond")
+    env = explorer.env
     assert "diamond" in explorer.scene.known and "diamond" not in explorer._reachable()
     assert explorer._dig() is None, "no pickaxe: stone cannot be mined"
     env.player.inventory["wood_pickaxe"] = 1
@@ -532,17 +539,10 @@ def test_where_a_cow_quenches_a_thirsty_explorer_eats_one_in_reach():
 
 
 def test_a_thirsty_explorer_tunnels_to_water_seen_behind_stone():
-    from test_mars_support import put
-
     ex = importlib.import_module("walle_asp.envs.mars.explore")
 
-    explorer = _staged_explorer(ground="grass", radius=7, vitals=9)
+    explorer, _ = _behind_stone("water")
     env = explorer.env
-    for x in range(2, 7):
-        for y in range(-2, 3):
-            put(env, (x, y), "stone")
-    put(env, (4, 0), "water")
-    explorer.scene.observe(env)
     assert "water" in explorer.scene.known and "water" not in explorer._reachable()
     env.player.inventory["drink"] = 3
     assert not isinstance(explorer._survival(), ex.Dig), "no pickaxe: stone cannot be mined"

@@ -592,7 +592,7 @@ class Explorer:
                 if material in reachable and not self._short_for(material):
                     return self._collect_action(material)
             for kind in self._food_sources(thirst=True):
-                if ("ripe_plant" if kind == "plant" else kind) in reachable:
+                if _aim(kind) in reachable:
                     return self._eat(kind)
             for material in sources:
                 short = self._short_for(material)
@@ -609,7 +609,7 @@ class Explorer:
                 seek = Seek(sources[0])  # nothing that gives drink seen yet: food in reach first
         if inv["food"] <= (DUSK_FOOD if dusk else LOW):
             for target in self._food_sources():
-                if ("ripe_plant" if target == "plant" else target) in reachable:
+                if _aim(target) in reachable:
                     return self._eat(target)
         if self._tired_most():
             return "sleep"  # before a search: out of energy, health drains as it does without food
@@ -621,7 +621,7 @@ class Explorer:
             return seek
         if shelter:
             return "shelter"  # a vital at its end and nothing to mend it: the night is waited out
-        if inv["energy"] <= TIRED and not (set(self.scene.visible.values()) & {"zombie", "skeleton"}):
+        if inv["energy"] <= TIRED and not self._hostile_in_view():
             return "sleep"
         if 0 < to_night <= PREPARE:
             stones = self._stones_for_the_night(to_night)
@@ -638,7 +638,10 @@ class Explorer:
             return False
         if inv["energy"] <= 1:
             return not self._threats_close()
-        return not set(self.scene.visible.values()) & {"zombie", "skeleton"}
+        return not self._hostile_in_view()
+
+    def _hostile_in_view(self) -> bool:
+        return bool(set(self.scene.visible.values()) & {"zombie", "skeleton"})
 
     def _to_shelter(self, to_night: int) -> Walk | str | None:
         """At dusk, a walk to where the night's shelter can dig in, timed to arrive DUSK_WAIT steps
@@ -769,8 +772,7 @@ class Explorer:
 
     def _eat(self, target: str) -> str | Walk:
         """Eat ``target`` (in reach): a creature too far to chase is walked near first."""
-        aim = "ripe_plant" if target == "plant" else target
-        plan = self.scene.plan(aim) if aim in CREATURES else None
+        plan = self.scene.plan(target) if target in CREATURES else None
         if plan is not None and len(plan.moves) > CHASE:
             return Walk(plan.moves[: len(plan.moves) - CHASE // 2], f"eat({target})")
         return f"eat({target})"
@@ -1221,6 +1223,11 @@ class Explorer:
                 cost = None
         self._costs[material] = cost
         return cost
+
+
+def _aim(target: str) -> str:
+    """What must be in reach to eat ``target``: a plant is eaten ripe."""
+    return "ripe_plant" if target == "plant" else target
 
 
 def _exploring(action) -> bool:

@@ -320,10 +320,10 @@ class Skills:
         start = {v: inv[v] for v in ("drink", "food")}
         left_for = None
         while (self._is_night() or (self._creatures_near() and waited < MORNING_WAIT)) and not self.env.done and self._left() > 0:
-            left_for = next((v for v, n in start.items() if inv[v] <= LEAVE_AT < n), None)
-            if left_for is not None and not self._sealed():
+            running_out = next((v for v, n in start.items() if inv[v] <= LEAVE_AT < n), None)
+            if running_out is not None and not self._sealed():
+                left_for = running_out
                 break
-            left_for = None
             waited += 0 if self._is_night() else 1
             enemy = self._adjacent_creature()
             if enemy is not None:
