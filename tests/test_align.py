@@ -143,6 +143,31 @@ fails(r_cs_plant_where,T) :- occurs(T,place(plant)), holds(T,facing(M)), not cs_
     assert not report.mispredicted
 
 
+def test_a_certain_effect_seen_only_sometimes_is_kept_as_a_chance_at_the_rate_seen():
+    from walle_asp.glosses import chance_of
+
+    prior = gate_text("""
+% r_cs_tree_wood: collecting a tree gives wood
+effect(r_cs_tree_wood,T,gained(wood,1)) :- occurs(T,collect(tree)), not failed(T).
+% r_cs_grass_sapling: collecting grass gives a sapling
+effect(r_cs_grass_sapling,T,gained(sapling,1)) :- occurs(T,collect(grass)), not failed(T).
+""", "prior.lp")
+    seen = [
+        Transition(id="t1", before=["facing(tree)"], action="collect(tree)", success=True, after=["facing(grass)", "has(wood,1)"]),
+        Transition(id="t2", before=["facing(tree)"], action="collect(tree)", success=True, after=["facing(grass)", "has(diamond,1)"]),
+        Transition(id="t3", before=["facing(grass)"], action="collect(grass)", success=True, after=["facing(grass)"]),
+    ]
+    aligner = Aligner(prior, AlignConfig(learn_effects=False))
+    aligner.step(seen)
+    rules = {r.id: r for r in aligner.model.rules}
+    assert "r_cs_tree_wood" not in rules, "a cut that gave no wood: not certain"
+    sometimes = rules["r_cs_tree_wood_sometimes"]
+    assert (sometimes.kind, sometimes.clause) == ("may", "may(r_cs_tree_wood_sometimes,T,gained(wood,1)) :- occurs(T,collect(tree)), not failed(T).")
+    assert chance_of(sometimes.gloss) == 0.5 and "revised: sometimes" in sometimes.gloss
+    assert sometimes.provenance.source == ("r_cs_tree_wood",)
+    assert not [r for r in rules if r.startswith("r_cs_grass_sapling")], "never seen: no chance kept"
+
+
 def test_a_revision_whose_every_failure_another_rule_explains_is_not_kept():
     prior = gate_text("""
 % cs_on/2: where a plant grows, by common sense

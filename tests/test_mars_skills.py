@@ -512,3 +512,28 @@ def test_a_shelter_goes_for_a_skeleton_that_shoots_along_its_row():
     skills.scene.observe(env)
     assert skills._engage_shooter()
     assert skeleton.health <= 0 or skeleton not in env.engine.world.objects
+
+
+def test_a_walk_to_fight_a_creature_goes_on_when_hurt_with_it_close_and_stops_when_it_is_far():
+    env, skills = _skills(ground="sand", radius=6, vitals=9, facing=(0, 1))
+    skills.stop_when_hurt = True
+    zombie = spawn(env, "zombie", (0, -2))
+    zombie.health = 1
+
+    def strike():  # it stands its ground and hits as the player comes
+        env.player.health -= 2
+
+    zombie.update = strike
+    skills.scene.observe(env)
+    t = skills.run("attack(zombie)").transition
+    assert t.success, t.feedback
+    assert zombie.health <= 0
+
+    env, skills = _skills(ground="sand", radius=6, vitals=9, facing=(0, 1))
+    skills.stop_when_hurt = True
+    cow = spawn(env, "cow", (-4, 0))
+    cow.update = strike  # hurt by something while the cow is far off
+    skills.scene.observe(env)
+    t = skills.run("attack(cow)").transition
+    assert not t.success
+    assert "under attack" in t.feedback

@@ -108,6 +108,8 @@ def test_an_action_that_only_ever_failed_sets_a_richer_stock_and_is_retried_wher
     richer = ["has(coal,2)", "has(wood,4)", "has(health,9)"]
     assert run._achievement_retry(richer + ["facing(tree)"], planner) is None  # a table cannot go on a tree
     assert run._achievement_retry(richer + ["facing(grass)"], planner) == "place(table)"
+    assert run._achievement_retry(richer + ["facing(grass)"], planner) == "place(table)", "still due: not made yet"
+    run._take_trial("place(table)", richer + ["facing(grass)"], probe=False)
     assert run._achievement_retry(richer + ["facing(grass)"], planner) is None  # once per richer state
     assert run._stock_for_retries(planner) == {"coal": 4, "wood": 8}
     run.stock_rounds["place(table)"] = STOCK_ROUNDS
@@ -129,6 +131,7 @@ def test_a_richer_retry_doubles_up_to_the_inventory_cap_before_it_gives_up():
             break
         held = [f"has(coal,{stock['coal']})", "facing(grass)"]
         assert run._achievement_retry(held, planner) == "place(table)"
+        run._take_trial("place(table)", held, probe=False)
         tried_with.append(stock["coal"])
     assert tried_with == [2, 4, 8, INVENTORY_CAP], "twice the coal each round, up to the cap (a table may cost eight)"
 
@@ -245,6 +248,7 @@ def test_a_make_held_back_by_one_believed_need_is_tried_once_before_paying_for_i
     assert "furnace" in planner.book.nearby["make(iron_pickaxe)"], "common sense: iron tools need a furnace too"
     ready = ["has(wood,1)", "has(coal,1)", "has(iron,1)", "has(health,9)", "near(table)", "near(grass)"]
     assert run._belief_probe(ready, planner) == "make(iron_pickaxe)"
+    run._take_trial("make(iron_pickaxe)", ready, probe=True)
     assert run._belief_probe(ready, planner) != "make(iron_pickaxe)", "once per run"
     fresh = AgentRun(AgentSpec(kind="walle"), "task", steps=50, seed=0)
     fresh.skills.begin_episode(1, 0)
@@ -267,6 +271,30 @@ def test_an_episode_goes_on_when_every_chosen_skill_takes_no_step(monkeypatch):
     monkeypatch.setattr(MPC, "decide", decide)
     result = run.episode(0)
     assert result.steps == 40 or result.died
+
+
+def _due_retry_run(monkeypatch, goal):
+    """A walle run whose richer retry of make(wood_sword) is due at every step, and whose proposer
+    always chooses a zero-step go_to with ``goal``."""
+    from walle_asp.agents.mpc import Decision
+    from walle_asp.envs.mars.state import facing_of
+
+    run = AgentRun(AgentSpec(kind="walle"), "default", steps=30, seed=0)
+    monkeypatch.setattr(AgentRun, "_stocking", lambda self, planner: ["make(wood_sword)"])
+    monkeypatch.setattr(AgentRun, "_stock_targets", lambda self, action, planner: {"wood": 0})  # complete
+    monkeypatch.setattr(MPC, "decide", lambda self, facts, unlocked, blocked, hurt=False: Decision(f"go_to({facing_of(run.env)})", goal, 1))
+    return run
+
+
+def test_a_retry_passed_over_for_survival_stays_due_and_one_made_is_booked(monkeypatch):
+    run = _due_retry_run(monkeypatch, "survive: the night")
+    run.episode(0)
+    assert run.stock_rounds["make(wood_sword)"] == 0, "never made: nothing booked"
+    assert "make(wood_sword)" not in run.richest_failure
+    run = _due_retry_run(monkeypatch, "do(collect(wood))")
+    run.episode(0)
+    assert run.stock_rounds["make(wood_sword)"] >= 1, "made: booked"
+    assert "make(wood_sword)" in run.tried
 
 
 def test_a_material_learnt_to_be_needed_nearby_is_sought_never_placed():
@@ -348,6 +376,36 @@ def test_a_source_of_drink_that_only_ever_failed_is_tried_holding_what_it_was_ne
     held = dry + ["has(sapling,1)"]
     assert run._achievement_retry([f for f in held if f != "reachable(water)"], planner) is None, "no water in reach"
     assert run._achievement_retry(held, planner) == "collect(water)"
+    assert run.richest_failure["collect(water)"]["sapling"] == 0, "chosen, not yet made"
+    run._take_trial("collect(water)", held, probe=False)
     assert run.richest_failure["collect(water)"]["sapling"] == 1, "tried with it now"
     run._raise_richest("place(table)", dry)
     assert run._stock_targets("place(table)", planner) == {"wood": 4}, "a place or make: twice what was held"
+
+
+def test_a_way_to_an_item_that_learning_refuted_leaves_the_planners_beliefs():
+    from walle_asp.records import Transition
+
+    run = AgentRun(AgentSpec(kind="walle"), "default", steps=50, seed=0)
+    assert {"collect(water)", "drink(water)"} <= set(run._book().produces["drink"]), "common sense: water quenches"
+    dry = [Transition(id=f"t{i}", before=["has(drink,3)", "facing(water)"], action="drink(water)", success=True, after=["has(drink,3)", "facing(water)"]) for i in range(4)]
+    run._learn(dry)
+    assert "drink(water)" in run._book().produces["drink"], "four drinks without a gain: perhaps a chance"
+    run._learn([dry[0].model_copy(update={"id": "t4"})])
+    book = run._book()
+    assert "drink(water)" not in book.produces["drink"], "five: the model learnt that water gives none"
+    assert "collect(water)" in book.produces["drink"], "another way, never refuted, stays"
+    assert "collect(grass)" in book.produces["sapling"]
+    common = AgentRun(AgentSpec(kind="prior"), "default", steps=50, seed=0)
+    assert "drink(water)" in common._book().produces["drink"], "no learning: common sense stands"
+
+
+def test_a_fight_to_defend_is_not_turned_down_for_the_health_it_costs():
+    rules = """\
+% r_zombie_fight_hurts: fighting a zombie costs 3 health
+effect(r_zombie_fight_hurts,T,lost(health,3)) :- occurs(T,attack(zombie)), not failed(T).
+"""
+    mpc = MPC(Scripted([]), WorldModel([gate_text(rules, "r.lp")]), rounds=3, lookahead=1)
+    facts = ["has(health,6)", "facing(zombie)"]
+    assert mpc.harm(facts, "attack(zombie)", "do(attack(zombie))") == "3 health", "for the achievement: too dear"
+    assert mpc.harm(facts, "attack(zombie)", "survive: defend") is None, "the zombie hits whatever is done"

@@ -5,7 +5,8 @@ Each iteration, as in WALL-E:
 1. gather real transitions (a new batch joins the buffer);
 2. predict them with the current model (clingo, ``consistency``) and log the cover rate on the new
    batch before learning from it: that is what the model learnt so far is worth on unseen data;
-3. keep the prior's rules that no transition contradicts;
+3. keep the prior's rules that no transition contradicts (a certain effect seen only sometimes
+   kept as a chance);
 4. the mispredicted set: failures the surviving rules predict to succeed;
 5. propose candidates for the actions involved (the symbolic inducer; an LLM through litellm);
 6. gate every candidate, check each against every transition (clingo), select the fewest that
@@ -160,6 +161,27 @@ def _revisions(prior: RuleSet, survivors: Sequence[Rule], buffer: Sequence[Trans
     return kept
 
 
+def _chance_revisions(prior: RuleSet, survivors: Sequence[Rule], report: CheckReport) -> list[Rule]:
+    """Certain effects of the prior that some successes showed and others did not, each kept as a
+    chance rule at the rate observed: a tree that gives wood at one cut in two and diamond at the
+    other no longer "always gives wood", yet still gives it sometimes (with the certain rule gone and
+    one sighting too few to induce a chance rule, a planner lost its only way to wood)."""
+    kept_ids = {r.id for r in survivors}
+    stats = {r.id: r for r in report.rules}
+    out = []
+    for rule in prior.rules:
+        st = stats.get(rule.id)
+        head = f"effect({rule.id},T,"
+        if rule.kind != "effect" or rule.id in kept_ids or st is None or not st.support or not st.fires or not rule.clause.startswith(head):
+            continue
+        new_id = f"{rule.id}_sometimes"
+        clause = f"may({new_id},T," + rule.clause[len(head):]
+        rate = f"observed after {st.support / st.fires:.0%} of successes"
+        gloss = f"{rule.gloss} (revised: sometimes, {rate})" if rule.gloss else f"revised: sometimes ({rate})"
+        out.append(Rule(id=new_id, clause=clause, kind="may", gloss=gloss, provenance=Provenance(learner="revision", source=(rule.id,))))
+    return out
+
+
 def _earning(revisions: Sequence[Rule], survivors: Sequence[Rule], buffer: Sequence[Transition]) -> list[Rule]:
     """The revisions that explain a failure no surviving rule explains. A revision is kept without
     selection, so it must earn its place: one that fires only where another rule already says the
@@ -174,6 +196,9 @@ def _earning(revisions: Sequence[Rule], survivors: Sequence[Rule], buffer: Seque
     return [r for r in revisions if (table.fires.get(r.id, frozenset()) & failed) - explained]
 
 
+REFUTING_SUCCESSES = 5
+"""Successes without its effect that show a prior's effect rule wrong, not merely a chance (as
+``may_evidence`` in ``encodings/consistency.lp``)."""
 _OPEN_CONTEXT = re.compile(r"holds\(T,(?P<kind>facing|on)\([A-Z][A-Za-z0-9_]*\)\)")
 _USES = re.compile(r"^effect\(r_[a-z0-9_]+,T,lost\((?P<item>[a-z0-9_]+),(?P<k>[0-9]+)\)\) :- occurs\(T,(?P<action>[a-z_]+\([a-z0-9_]+\))\), not failed\(T\)\.$")
 _NEEDS = re.compile(r"^fails\(r_[a-z0-9_]+,T\) :- occurs\(T,(?P<action>[a-z_]+\([a-z0-9_]+\))\), count\(T,(?P<item>[a-z0-9_]+),N\), N < (?P<k>[0-9]+)\.$")
@@ -274,6 +299,9 @@ class Aligner:
         self.model = RuleSet(header=self.header, rules=prior.rules)
         self.iterations: list[IterationLog] = []
         self._prior_wrong: set[str] = set()
+        self.refuted_effects: set[str] = set()
+        """The prior's effect rules whose effect showed in none of at least REFUTING_SUCCESSES
+        successes they fired on (a rule contradicted once may only be a chance; these are wrong)."""
         self._fires = FireCache()
         """Where the candidates fired on the buffer so far (most come back at every step)."""
         self._ids: set[str] = set()
@@ -305,9 +333,12 @@ class Aligner:
         prior_new = self._prior_mispredicted(batch, prior_report) if batch else None
         cover_new, prior_wrong_new = cover_rate(prior_new, model_new, batch) if batch else (None, 0)
 
+        self.refuted_effects = {r.id for r in prior_report.rules if r.kind in ("effect", "may") and r.support == 0 and r.fires >= REFUTING_SUCCESSES}
+
         # 3. prior rules no transition contradicts
         survivors = _surviving(self.prior, prior_report)
         survivors += _earning(_revisions(self.prior, survivors, buffer), survivors, buffer)
+        survivors += _chance_revisions(self.prior, survivors, prior_report)
         survivor_set = RuleSet(header=self.header, rules=tuple(survivors))
         base = fire_table(survivor_set, buffer)
 

@@ -55,6 +55,9 @@ log = logging.getLogger(__name__)
 MAX_HITS = 12
 UNDER_ATTACK = 2
 """Health lost on the way that makes navigation stop, so that whoever drives it can fight back."""
+FIGHT_RANGE = 2
+"""Steps from the player within which the creature a walk goes to fight is the one to blame for
+the health it costs (see Skills._navigate)."""
 NOOK_RADIUS = 12
 POCKET = 4
 """A shelter is sealed when the open cells linked to the player's number at most this, none held."""
@@ -510,6 +513,14 @@ class Skills:
                     todo.append(following)
         return None
 
+    def _within(self, kind: str, radius: int) -> bool:
+        """A creature of ``kind`` at most ``radius`` steps from the player."""
+        px, py = self.scene.pos
+        return any(
+            getattr(obj, "semantic_kind", None) == kind and abs(int(obj.pos[0]) - px) + abs(int(obj.pos[1]) - py) <= radius
+            for obj in self.env.engine.world.objects
+        )
+
     def _creatures_near(self, radius: int = 4) -> bool:
         """Zombies linger after a night: wait for them to thin out before leaving a shelter."""
         px, py = self.scene.pos
@@ -756,7 +767,11 @@ class Skills:
     def _navigate(self, target: str, keep: int = 1) -> _Nav:
         """Follow the current best plan, replanning after every move (the map memory grows).
 
-        ``keep`` steps of the budget are left for what the skill does once there.
+        ``keep`` steps of the budget are left for what the skill does once there. With
+        ``stop_when_hurt``, a walk to a creature it goes to fight stops only when hurt while that
+        creature is not within FIGHT_RANGE: a zombie that hits the player on the way to it is the
+        fight itself (stopping there, the player walked on to its next goal with the zombie at
+        its back, and died of it).
         """
         if state_facts.facing_of(self.env) == target:
             return _Nav(True, "already facing it", False)
@@ -769,7 +784,9 @@ class Skills:
         health = self.env.player.health
         while True:
             if self.stop_when_hurt and self.env.player.health <= health - UNDER_ATTACK:
-                return _Nav(False, f"under attack after {used} moves", True)
+                if not (target in CREATURES and self._within(target, FIGHT_RANGE)):
+                    return _Nav(False, f"under attack after {used} moves", True)
+                health = self.env.player.health
             if state_facts.facing_of(self.env) == target:
                 return _Nav(True, f"reached in {used} moves", False)
             if self.env.done:

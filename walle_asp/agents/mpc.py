@@ -87,8 +87,10 @@ class MPC:
         HARM_HEALTH health or more, or HARM_VITAL or more of another vital that it leaves below
         VITAL_FLOOR; None when the cost is bearable. A night in the shelter, or a sleep, done to
         survive is judged on health alone: the food and drink it costs are the hours passing, which
-        any other choice pays as well."""
-        if not self.judge_harm or self.model is None:
+        any other choice pays as well. A fight to defend (``survive: defend``) is not judged at
+        all: the health it costs is the attacker's doing, and walking away from a zombie pays it
+        too (turned down as "costs 3 health", a defence left the player to be hit to death)."""
+        if not self.judge_harm or self.model is None or goal.startswith("survive: defend"):
             return None
         facts = self._as_done(facts, action)
         counts = View.of(facts).counts

@@ -176,7 +176,8 @@ class AgentRun:
             self.skills.on_enter = self._on_enter
         self.prior = prior or _prior_rules()
         self.actions = action_universe(self.world)
-        self.prior_book = RecipeBook.from_kg(build(self.prior, actions=self.actions))
+        self.prior_kg = build(self.prior, actions=self.actions)
+        self.prior_book = RecipeBook.from_kg(self.prior_kg)
         self.rules: RuleSet | None = None
         self.aligner: Aligner | None = None
         if spec.kind == "oracle":
@@ -225,7 +226,25 @@ class AgentRun:
     def _book(self) -> RecipeBook:
         if self.spec.knowledge_in == "prompt" and self.rules is not None:
             return RecipeBook.from_kg(self.kg if self.kg is not None else build(self.rules, actions=self.actions))
-        return self.prior_book.copy()
+        book = self.prior_book.copy()
+        self._drop_disbelieved(book)
+        return book
+
+    def _drop_disbelieved(self, book: RecipeBook) -> None:
+        """Take out of ``book`` each way to an item that common sense believes in and that learning
+        showed wrong (the prior's rule for it refuted: its effect in none of at least five
+        successes), unless a learnt rule gives it too: common sense believes that water gives drink,
+        and a model that learnt otherwise must not leave the planner drinking water at 0 drink. A
+        way only held back by a failure rule (collecting grass "always fails" until a pickaxe is
+        held) stays a way."""
+        if self.aligner is None or not self.aligner.refuted_effects or self.spec.knowledge_in != "model":
+            return
+        refuted = self.aligner.refuted_effects
+        kg = self.kg if self.kg is not None else build(self.rules, actions=self.actions)
+        given = {(u, v) for u, v, _ in kg.edges("produces")}
+        for u, v, d in self.prior_kg.edges("produces"):
+            if set(d["rules"]) <= refuted and (u, v) not in given:
+                book.produces.get(v, {}).pop(u, None)
 
     def _learn(self, batch: list[Transition]) -> None:
         if self.aligner is None or not batch:
@@ -296,11 +315,13 @@ class AgentRun:
                 planner.stock = self._stock_for_retries(planner) if curious else {}
                 planner.dusk = 0 < steps_to_night(now, DUSK) <= DUSK
             retry = self._achievement_retry(facts, planner, parched) if curious else None
-            why = "again, with more"
-            if retry is None and curious and isinstance(planner, Planner):
-                retry, why = self._belief_probe(facts, planner), "before paying for what it is believed to need"
+            probe = retry is None and curious and isinstance(planner, Planner)
+            if probe:
+                retry = self._belief_probe(facts, planner)
             decision = mpc.decide(facts, self.env.engine.unlocked, blocked, hurt=health < last_health)
             if retry is not None and not decision.goal.startswith("survive"):
+                self._take_trial(retry, facts, probe)
+                why = "before paying for what it is believed to need" if probe else "again, with more"
                 decision = replace(decision, action=retry, goal=f"experiment: {retry} {why}", predicted_ok=None)
             elif parched and decision.goal not in {f"survive: {v}" for v in parched} and not decision.goal.startswith("survive: defend"):
                 trial = self._parched_trial(facts, rng, blocked, parched, planner)
@@ -351,7 +372,10 @@ class AgentRun:
                     self._learn(pending)
                     pending, mispredicted_since = [], 0
                     mpc.model = self.model if mpc.model is not None else None
-                    planner.book = self._book() if self.spec.knowledge_in == "prompt" else planner.book
+                    if self.spec.knowledge_in == "prompt":
+                        planner.book = self._book()
+                    else:
+                        self._drop_disbelieved(planner.book)
                     if isinstance(planner, Planner):
                         planner.asked.clear()
             elif decision.predicted_ok is not None and decision.predicted_ok != t.success and not t.stochastic:
@@ -524,7 +548,7 @@ class AgentRun:
         """A place or make (or a source of drink or food) whose stock is complete, or that has waited
         STOCK_PATIENCE steps for it (a source of a vital that is ``parched``: no wait) and holds more
         of something than at any of its failures, where it can be done right here (a collect or a
-        drink: its target in reach)."""
+        drink: its target in reach). Nothing is booked until :meth:`_take_trial`."""
         view = View.of(facts)
         for action in self._stocking(planner):
             targets = self._stock_targets(action, planner)
@@ -536,16 +560,25 @@ class AgentRun:
             target = _argument(action)
             if (action.startswith("make(") or (action.startswith("place(") and view.facing in planner.placeable)
                     or (action.startswith(("collect(", "drink(")) and view.has(f"reachable({target})"))):
-                self.stock_rounds[action] += 1
-                self.stock_since[action] = self.env.step_count
-                self._raise_richest(action, facts)
                 return action
         return None
+
+    def _take_trial(self, action: str, facts: Sequence[str], probe: bool) -> None:
+        """Book a trial of :meth:`_achievement_retry` or :meth:`_belief_probe` as made: only a trial
+        the agent makes counts (one passed over for a step of survival stays due: booked when
+        chosen, a sapling's retry of water was spent while the player fought a zombie, and a
+        parched player never tried the water again)."""
+        if probe:
+            self.probed.add(action)
+            return
+        self.stock_rounds[action] += 1
+        self.stock_since[action] = self.env.step_count
+        self._raise_richest(action, facts)
 
     def _belief_probe(self, facts: Sequence[str], planner: Planner) -> str | None:
         """A make not yet unlocked and never tried in this run that the beliefs hold back by one
         station only, every item at hand and another station near: tried once before that station
-        is paid for (a furnace of four iron that the make never needed)."""
+        is paid for (a furnace of four iron that the make never needed). Booked by :meth:`_take_trial`."""
         view = View.of(facts)
         for achievement in planner.achievements:
             kind, _, what = achievement.partition("_")
@@ -556,7 +589,6 @@ class AgentRun:
             stations = planner.book.nearby.get(action, ())
             away = [s for s in stations if not view.has(f"near({s})")]
             if not short and len(away) == 1 and len(stations) > 1:
-                self.probed.add(action)
                 return action
         return None
 
