@@ -409,3 +409,24 @@ effect(r_zombie_fight_hurts,T,lost(health,3)) :- occurs(T,attack(zombie)), not f
     facts = ["has(health,6)", "facing(zombie)"]
     assert mpc.harm(facts, "attack(zombie)", "do(attack(zombie))") == "3 health", "for the achievement: too dear"
     assert mpc.harm(facts, "attack(zombie)", "survive: defend") is None, "the zombie hits whatever is done"
+
+
+def test_an_action_seen_once_to_give_what_it_is_not_believed_to_give_is_done_once_more():
+    from walle_asp.records import Transition
+
+    run = AgentRun(AgentSpec(kind="walle"), "survival_task", steps=50, seed=0)
+    planner = run._proposer()
+    assert "collect(lava)" not in planner.book.produces["drink"], "common sense: lava cannot be collected"
+    lava = Transition(id="t1", before=["has(drink,0)", "has(sapling,1)", "facing(lava)"], action="collect(lava)", success=True, after=["has(drink,2)", "has(sapling,1)", "facing(water)"])
+    run._note_surprise(lava, planner)
+    here = ["has(drink,0)", "has(sapling,1)", "reachable(lava)"]
+    assert run._confirmations(here, set()) == ["collect(lava)"]
+    assert run._confirmations(here, set(), ["drink"]) == ["collect(lava)"]
+    assert run._confirmations(here, set(), ["food"]) == [], "it gave drink, not food"
+    assert run._confirmations(["has(drink,0)"], set()) == [], "no lava in reach"
+    assert run._confirmations(here, {"collect(lava)"}) == [], "blocked"
+    water = Transition(id="t2", before=["has(drink,3)", "facing(water)"], action="collect(water)", success=True, after=["has(drink,4)", "facing(water)"])
+    run._note_surprise(water, planner)
+    assert "collect(water)" not in run.surprises, "believed: no surprise"
+    run._note_surprise(lava.model_copy(update={"id": "t3"}), planner)
+    assert run._confirmations(here, set()) == [], "seen twice: the learner has what it needs"

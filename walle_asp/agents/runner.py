@@ -194,6 +194,8 @@ class AgentRun:
         self.tried: set[str] = set()
         self.probed: set[str] = set()
         self.succeeded: set[str] = set()
+        self.surprises: dict[str, tuple[int, frozenset[str]]] = {}
+        """Per action: successes that gave an item the planner does not believe it gives, and those items."""
         self.richest_failure: dict[str, Counter] = {}
         """Per action that never succeeded: the most of each item held at any of its failures."""
         self.stock_rounds: Counter = Counter()
@@ -354,6 +356,7 @@ class AgentRun:
             else:
                 idle = 0
             planner.observe(t.action, t.success, _gained(t))
+            self._note_surprise(t, planner)
             actions += 1
             self.tried.add(t.action)
             self._note_outcome(t)
@@ -484,6 +487,31 @@ class AgentRun:
             self.stock_since[t.action] = self.env.step_count
             self._raise_richest(t.action, t.before)
 
+    def _note_surprise(self, t: Transition, planner) -> None:
+        book = getattr(planner, "book", None)
+        if not t.success or book is None:
+            return
+        unexpected = {item for item in _gained(t) - {"health"} if t.action not in book.produces.get(item, {})}
+        if unexpected:
+            n, items = self.surprises.get(t.action, (0, frozenset()))
+            self.surprises[t.action] = (n + 1, items | unexpected)
+
+    def _confirmations(self, facts: Sequence[str], blocked: set[str], wanted: Sequence[str] = ()) -> list[str]:
+        """Actions seen once to give what they are not believed to give (lava that quenches, where
+        common sense calls lava impossible to collect), to be done once more where they can be done
+        here: a single sighting is too few for the learner to induce an effect from, and no belief
+        leads the planner back to it. ``wanted``: only those that gave one of these items."""
+        reachable = {f[10:-1] for f in facts if f.startswith("reachable(")} | {f[7:-1] for f in facts if f.startswith("facing(")}
+        out = []
+        for action, (n, items) in sorted(self.surprises.items()):
+            if n != 1 or action in blocked or (wanted and not items & set(wanted)):
+                continue
+            target = _argument(action)
+            if target is not None and target not in reachable:
+                continue
+            out.append(action)
+        return out
+
     def _raise_richest(self, action: str, facts: Sequence[str]) -> None:
         """Count what ``facts`` hold as held at a failure of ``action`` (a retry from them needs more)."""
         richest = self.richest_failure.setdefault(action, Counter())
@@ -609,23 +637,31 @@ class AgentRun:
 
     def _parched_trial(self, facts: list[str], rng: random.Random, blocked: set[str], parched: Sequence[str], planner: Planner) -> str | None:
         """What a ``parched`` player tries: a source of the vital that only ever failed, again now
-        that more of something is held (see :meth:`_retry`), else an action on a reachable material
-        not yet tried (it may be the source), else any other retry."""
+        that more of something is held (see :meth:`_retry`), else an action seen once to give the
+        vital unbelieved (see :meth:`_confirmations`), else an action on a reachable material not
+        yet tried (it may be the source), else any other retry."""
         sources = [a for a in self._retry(facts) if _produces_any(planner, a, parched)]
         if sources:
             action = rng.choice(sources)
             self._raise_richest(action, facts)
             return action
+        again = self._confirmations(facts, blocked, parched)
+        if again:
+            return again[0]
         return self._untried(facts, rng, blocked) or self._experiment(facts, rng, blocked)
 
     def _experiment(self, facts: list[str], rng: random.Random, blocked: set[str]) -> str | None:
-        """An action on a reachable material that has not been tried in this run, or one that has
-        only ever failed and may not now (see :meth:`_retry`)."""
+        """An action that has only ever failed and may not now (see :meth:`_retry`), else one seen
+        once to give what it is not believed to (see :meth:`_confirmations`), else an action on a
+        reachable material not yet tried in this run."""
         retry = self._retry(facts)
         if retry:
             action = rng.choice(retry)
             self._raise_richest(action, facts)
             return action
+        again = self._confirmations(facts, blocked)
+        if again:
+            return again[0]
         return self._untried(facts, rng, blocked)
 
     def _untried(self, facts: list[str], rng: random.Random, blocked: set[str]) -> str | None:
