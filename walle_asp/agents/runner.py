@@ -7,10 +7,12 @@
   The model starts as the common-sense prior; after a misprediction, once ``learn_every`` new
   transitions have gathered (and at the end of each episode), an alignment iteration runs on
   everything seen so far. When the planner has nothing in reach, WALL-E experiments: it tries an
-  action on a reachable material its model predicts nothing about, to learn what it gives; with
+  action on a reachable material its model predicts nothing about, to learn what it gives (or, once,
+  an action again that gave what it is not believed to give, for a second sighting); with
   drink or food at PARCHED and every source of it in reach given up, it does so whatever its
   health and before any achievement. A place or make that only ever failed is retried holding
-  twice what its richest failure held (see ``AgentRun._stock_targets``).
+  twice what its richest failure held (see ``AgentRun._stock_targets``). A common-sense way to an
+  item that learning refuted leaves the planner's beliefs (see ``AgentRun._drop_disbelieved``).
 * ``oracle``: the same planner with MPC against the world's true rules: the ceiling.
 
 Where the knowledge sits (``knowledge_in``): ``model`` (the paper's best: the planner keeps common
