@@ -523,11 +523,7 @@ class Skills:
 
     def _creatures_near(self, radius: int = 4) -> bool:
         """Zombies linger after a night: wait for them to thin out before leaving a shelter."""
-        px, py = self.scene.pos
-        return any(
-            getattr(obj, "semantic_kind", None) == "zombie" and abs(int(obj.pos[0]) - px) + abs(int(obj.pos[1]) - py) <= radius
-            for obj in self.env.engine.world.objects
-        )
+        return self._within("zombie", radius)
 
     def _is_night(self) -> bool:
         return self.env.engine.daylight < state_facts.NIGHT_BELOW

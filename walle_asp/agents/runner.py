@@ -503,7 +503,7 @@ class AgentRun:
         common sense calls lava impossible to collect), to be done once more where they can be done
         here: a single sighting is too few for the learner to induce an effect from, and no belief
         leads the planner back to it. ``wanted``: only those that gave one of these items."""
-        reachable = {f[10:-1] for f in facts if f.startswith("reachable(")} | {f[7:-1] for f in facts if f.startswith("facing(")}
+        reachable = _in_reach(facts)
         out = []
         for action, (n, items) in sorted(self.surprises.items()):
             if n != 1 or action in blocked or (wanted and not items & set(wanted)):
@@ -627,7 +627,7 @@ class AgentRun:
         """The vitals (drink, food) at or below PARCHED whose every source believed in and in reach
         is believed impossible or was given up (what is here does not work; where nothing is in
         reach, exploring for a source is what helps)."""
-        reachable = {f[10:-1] for f in facts if f.startswith("reachable(")} | {f[7:-1] for f in facts if f.startswith("facing(")}
+        reachable = _in_reach(facts)
         out = []
         for vital in ("drink", "food"):
             if _count(facts, vital) > PARCHED:
@@ -731,6 +731,11 @@ RETRIED = ("place", "make", "collect", "drink")
 def _argument(action: str) -> str | None:
     """The argument of an action term (``collect(water)`` -> ``water``), None for one without."""
     return action[action.index("(") + 1 : -1] if "(" in action else None
+
+
+def _in_reach(facts: Sequence[str]) -> set[str]:
+    """What the player faces or can walk up to."""
+    return {f[10:-1] for f in facts if f.startswith("reachable(")} | {f[7:-1] for f in facts if f.startswith("facing(")}
 
 
 def _produces_any(planner: Planner, action: str, items: Sequence[str]) -> bool:

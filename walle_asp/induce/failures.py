@@ -265,13 +265,13 @@ def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: d
     by_cover: dict[int, list[Literal]] = defaultdict(list)
     for lit in alone:
         by_cover[cover[lit][0]].append(lit)
+    believed = bias.suspect_tools is None or kind is None or kind in bias.suspect_tools
     out = []
     for pos, group in by_cover.items():
         entailed = any(lit.family == "lacks" and consumed.get(lit.subject) == lit.k for lit in group)
         if len(group) > 1 and pos.bit_count() < bias.decisive_support and not entailed:
             lacking = [lit for lit in group if lit.family == "lacks"]
             stations = [lit for lit in group if lit.family == "absent" and lit.subject.startswith("near(") and lit.subject[5:-1] in roles.placed] if maker else []
-            believed = bias.suspect_tools is None or kind is None or kind in bias.suspect_tools
             if believed:
                 group = stations or [lit for lit in lacking if lit.subject in roles.tools] or [lit for lit in lacking if lit.subject not in roles.spent] or group
             else:
