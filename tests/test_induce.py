@@ -101,6 +101,20 @@ def test_drifting_vitals_only_get_chance_rules():
     assert "r_eat_cow_gains_food_5" not in kinds
 
 
+def test_a_drifting_vital_twice_gained_by_one_action_and_by_nothing_else_gets_a_chance_rule():
+    walks = [T(i, ["has(drink,5)", "has(food,5)"], "go_to(tree)", True, ["has(drink,4)", "has(food,4)"]) for i in range(3)]
+    lava = [T(10 + i, ["has(drink,3)", "has(sapling,1)"], "collect(lava)", True, ["has(drink,5)", "has(sapling,1)"]) for i in range(2)]
+    rules = {c.rule.id: c.rule for c in effect_candidates(walks + lava)}
+    rule = rules["r_collect_lava_may_gains_drink_2"]
+    assert rule.kind == "may" and "observed after 100% of successes" in rule.gloss
+    once = {c.rule.id for c in effect_candidates(walks + lava[:1])}
+    assert "r_collect_lava_may_gains_drink_2" not in once, "one sighting is no rule"
+    thirst = [T(20 + i, ["has(drink,5)"], "noop", True, ["has(drink,4)"]) for i in range(3)]
+    walks_up = [T(30, ["has(drink,3)"], "go_to(tree)", True, ["has(drink,5)"])]
+    explained = {c.rule.id for c in effect_candidates(walks + thirst + walks_up + lava)}
+    assert "r_collect_lava_may_gains_drink_2" not in explained, "a gain time passing also gives waits for a third sighting"
+
+
 GRASS = [
     T(1, ["has(diamond,1)", "has(wood_pickaxe,1)"], "collect(grass)", True, ["has(diamond,1)", "has(wood_pickaxe,1)", "has(sapling,1)"]),
     T(2, ["has(diamond,2)", "has(wood_pickaxe,1)"], "collect(grass)", True),

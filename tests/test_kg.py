@@ -85,3 +85,26 @@ fails(r_never, T) :- occurs(T, sleep).
     assert {e for e in found if e[0] == "eat(plant)" and e[1] == "requires"} == {("eat(plant)", "requires", "wood_pickaxe", 1, None)}, \
         "what it needs besides facing the plant, nothing else"
     assert not [e for e in found if e[0] == "sleep"], "an action that fails whatever it faces has no edges"
+
+
+def test_what_a_collect_leaves_where_it_worked_is_an_edge_the_planners_book_reads():
+    from walle_asp.agents.beliefs import RecipeBook
+
+    rules = gate_text("""
+% r_water_leaves_lava: collect(water) makes facing(lava) (observed after 100% of successes)
+may(r_water_leaves_lava, T, becomes(facing(lava))) :- occurs(T, collect(water)), not failed(T).
+% r_stone_leaves_path: mined stone leaves a path
+effect(r_stone_leaves_path, T, becomes(facing(path))) :- occurs(T, collect(stone)), not failed(T).
+% r_table_faced: a placed table is faced
+effect(r_table_faced, T, becomes(facing(table))) :- occurs(T, place(table)), not failed(T).
+""", "leaves.lp")
+    kg = build(rules, actions=["collect(water)", "collect(stone)", "place(table)"])
+    found = edges(kg)
+    assert ("collect(water)", "leaves", "lava", None, 1.0) in found
+    assert ("collect(stone)", "leaves", "path", None, None) in found
+    assert not any(kind == "leaves" for u, kind, *_ in found if u == "place(table)"), "a place puts a thing down; it leaves nothing"
+    facts = kg.to_facts()
+    gate_text(facts, "kg-facts.lp")
+    assert "kg_leaves(collect(water),lava)." in facts
+    book = RecipeBook.from_kg(kg)
+    assert book.left_by["lava"] == {"collect(water)": 1.0} and book.copy().left_by["path"] == {"collect(stone)": 1.0}

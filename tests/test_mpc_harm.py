@@ -430,3 +430,16 @@ def test_an_action_seen_once_to_give_what_it_is_not_believed_to_give_is_done_onc
     assert "collect(water)" not in run.surprises, "believed: no surprise"
     run._note_surprise(lava.model_copy(update={"id": "t3"}), planner)
     assert run._confirmations(here, set()) == [], "seen twice: the learner has what it needs"
+
+
+def test_what_learning_found_a_collect_leaves_reaches_the_planners_beliefs():
+    from walle_asp.records import Transition
+
+    run = AgentRun(AgentSpec(kind="walle"), "survival_task", steps=50, seed=0)
+    assert "lava" not in run._book().left_by, "common sense: no collect leaves lava"
+    water = [Transition(id=f"t{i}", before=["has(drink,3)", "has(sapling,1)", "facing(water)"], action="collect(water)", success=True,
+                        after=["has(drink,3)", "has(sapling,1)", "facing(lava)"]) for i in range(4)]
+    run._learn(water)
+    assert run._book().left_by["lava"] == {"collect(water)": 1.0}, "seen every time: the model's word replaces common sense's"
+    common = AgentRun(AgentSpec(kind="prior"), "survival_task", steps=50, seed=0)
+    assert "lava" not in common._book().left_by, "no learning: common sense stands"

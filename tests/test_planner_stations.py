@@ -38,3 +38,47 @@ def test_a_station_that_cannot_be_placed_here_is_walked_to():
     poor = [f for f in READY if not f.startswith("has(stone,")]
     step = _planner().propose(poor + ["reachable(table)", "reachable(furnace)", "facing(grass)", "near(table)"], set(), set())
     assert step.action == "go_to(furnace)", "no stone for a furnace and none in reach: the far one is the way"
+
+
+def test_a_vital_is_not_topped_up_by_walking_to_a_station_when_the_source_is_out_of_reach():
+    planner = _planner()
+    planner.achievements = []
+    planner.book.produces["drink"] = {"drink(water)": (1, 1.0)}
+    planner.book.nearby["drink(water)"] = {"coal"}  # a belief learnt from where drinks happened
+    thirsty = [f for f in VITALS if not f.startswith("has(drink,")] + ["has(drink,1)", "reachable(coal)", "reachable(grass)", "facing(grass)"]
+    step = planner.propose(thirsty, set(), set())
+    assert step.goal != "survive: drink", ("no water in reach: the coal by it is no top-up, and walking to it and back loops", step)
+    step = planner.propose(thirsty + ["reachable(water)"], set(), set())
+    assert (step.action, step.goal) == ("go_to(coal)", "survive: drink"), step
+
+
+def test_a_source_out_of_reach_is_uncovered_by_a_collect_believed_to_leave_it():
+    planner = _planner()
+    planner.achievements = []
+    planner.book.produces["drink"] = {"collect(lava)": (2, 1.0)}
+    planner.book.requires["collect(lava)"] = {"sapling": 1}
+    planner.book.requires["collect(water)"] = {"sapling": 1}
+    thirsty = [f for f in VITALS if not f.startswith("has(drink,")] + ["has(drink,1)", "reachable(water)", "reachable(grass)", "facing(grass)"]
+    assert planner.propose(thirsty + ["has(sapling,1)"], set(), set()).goal != "survive: drink", "nothing known leaves lava"
+    planner.book.left_by["lava"] = {"collect(water)": 1.0}
+    step = planner.propose(thirsty + ["has(sapling,1)"], set(), set())
+    assert (step.action, step.goal) == ("collect(water)", "survive: drink"), step
+    planner.book.produces["sapling"] = {"collect(sand)": (1, 1.0)}
+    step = planner.propose(thirsty + ["reachable(sand)"], set(), set())
+    assert (step.action, step.goal) == ("collect(sand)", "survive: drink"), ("the sapling both collects need comes first", step)
+
+
+def test_a_collect_that_keeps_leaving_something_else_is_no_longer_a_way_to_uncover():
+    planner = _planner()
+    planner.achievements = []
+    planner.book.produces["drink"] = {"collect(lava)": (2, 1.0)}
+    planner.book.left_by["lava"] = {"collect(tree)": 0.9}
+    thirsty = [f for f in VITALS if not f.startswith("has(drink,")] + ["has(drink,1)", "reachable(tree)", "reachable(grass)", "facing(grass)"]
+    assert planner.propose(thirsty, set(), set()).action == "collect(tree)"
+    for _ in range(5):
+        planner.observe_left("collect(tree)", True, "path")
+    assert planner.propose(thirsty, set(), set()).goal != "survive: drink", "five cuts, five paths: no lava that way"
+    planner.left_tries.clear()
+    for _ in range(5):
+        planner.observe_left("collect(tree)", True, "lava")
+    assert planner.propose(thirsty, set(), set()).action == "collect(tree)"

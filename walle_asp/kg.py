@@ -9,9 +9,12 @@ rule ids behind it, how many transitions of the action there are and a few of th
 * ``consumes``      action -> item (``amount``): an effect ``lost(I,N)``
 * ``produces``      action -> item (``amount``, ``probability`` for chance rules): ``gained(I,N)``
 * ``collected_from`` item -> material: ``collect(M)`` or ``drink(M)`` produces the item
+* ``leaves``        action -> material (``probability`` for chance rules): a collect or drink
+  leaves the material in the cell it worked on, an effect ``becomes(facing(M))`` (water collected
+  where it leaves lava: the way to lava that is not in reach)
 
 Exported as ASP facts (a rule file of auxiliary facts that rules may read: ``kg_requires/3``,
-``kg_needs_nearby/2``, ``kg_consumes/3``, ``kg_produces/3``, ``kg_collected_from/2``), as GraphML and
+``kg_needs_nearby/2``, ``kg_consumes/3``, ``kg_produces/3``, ``kg_collected_from/2``, ``kg_leaves/2``), as GraphML and
 as a picture.
 """
 
@@ -29,7 +32,7 @@ from .glosses import chance_of
 from .records import RuleFileHeader, RuleSet, Transition, atomic_write_text
 from .solver import Source, parse_ast
 
-EDGE_KINDS = ("requires", "needs_nearby", "consumes", "produces", "collected_from")
+EDGE_KINDS = ("requires", "needs_nearby", "consumes", "produces", "collected_from", "leaves")
 
 
 class KnowledgeGraph:
@@ -78,6 +81,7 @@ class KnowledgeGraph:
             "consumes": "kg_consumes/3: the action uses this many of the item",
             "produces": "kg_produces/3: the action gives this many of the item (perhaps only sometimes)",
             "collected_from": "kg_collected_from/2: collecting or drinking the material gives the item",
+            "leaves": "kg_leaves/2: the collect or drink leaves this material where it worked (perhaps only sometimes)",
         }
         for kind in EDGE_KINDS:
             if kind in by_kind:
@@ -100,7 +104,7 @@ class KnowledgeGraph:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        colours = {"requires": "tab:red", "needs_nearby": "tab:orange", "consumes": "tab:purple", "produces": "tab:green", "collected_from": "tab:blue"}
+        colours = {"requires": "tab:red", "needs_nearby": "tab:orange", "consumes": "tab:purple", "produces": "tab:green", "collected_from": "tab:blue", "leaves": "tab:brown"}
         g = self.graph
         fig, ax = plt.subplots(figsize=(14, 10))
         pos = nx.spring_layout(nx.Graph(g), seed=0, k=1.5 / max(1, len(g)) ** 0.5) if len(g) > 1 else {n: (0, 0) for n in g}
@@ -194,14 +198,18 @@ def build(rulesets: RuleSet | Sequence[RuleSet], transitions: Sequence[Transitio
         if probe is None:
             continue
         for rule_id, kind, effect in model.effects(probe, action):
-            match = re.fullmatch(r"(gained|lost)\(([a-z_][a-z0-9_]*),(-?\d+)\)", effect)
-            if not match or int(match.group(3)) <= 0:
-                continue
-            verb, item, amount = match.group(1), match.group(2), int(match.group(3))
             probability = None
             if kind == "may":
                 probability = chance_of(glosses.get(rule_id, ""))
                 probability = 0.5 if probability is None else probability
+            left = re.fullmatch(r"becomes\(facing\(([a-z_][a-z0-9_]*)\)\)", effect)
+            if left and action.startswith(("collect(", "drink(")) and left.group(1) != action.split("(", 1)[1][:-1]:
+                kg.add("leaves", action, left.group(1), rule=rule_id, support=len(seen), transitions=seen, probability=probability)
+                continue
+            match = re.fullmatch(r"(gained|lost)\(([a-z_][a-z0-9_]*),(-?\d+)\)", effect)
+            if not match or int(match.group(3)) <= 0:
+                continue
+            verb, item, amount = match.group(1), match.group(2), int(match.group(3))
             edge = "produces" if verb == "gained" else "consumes"
             kg.add(edge, action, item, rule=rule_id, support=len(seen), transitions=seen, amount=amount, probability=probability)
             if edge == "produces" and action.startswith(("collect(", "drink(")):

@@ -29,12 +29,17 @@ class RecipeBook:
     impossible: set[str] = field(default_factory=set)
     avoid: dict[str, set[str]] = field(default_factory=lambda: defaultdict(set))
     needs: dict[str, set[str]] = field(default_factory=lambda: defaultdict(set))
+    left_by: dict[str, dict[str, float]] = field(default_factory=lambda: defaultdict(dict))
+    """material -> {collect or drink that leaves it where it worked: chance}"""
 
     @classmethod
-    def from_kg(cls, kg) -> "RecipeBook":
+    def from_kg(cls, kg, refuted: frozenset[str] | set[str] = frozenset()) -> "RecipeBook":
+        """``refuted``: rule ids learning showed wrong; an edge resting on them alone is left out."""
         book = cls()
         for u, v, d in kg.edges():
             kind, amount = d["kind"], d["amount"]
+            if d["rules"] and set(d["rules"]) <= refuted:
+                continue
             if kind == "produces":
                 p = 1.0 if d["probability"] is None else d["probability"]
                 old = book.produces[v].get(u)
@@ -46,6 +51,9 @@ class RecipeBook:
                 book.nearby[u].add(v)
             elif kind == "consumes":
                 book.consumes[u][v] = max(book.consumes[u].get(v, 0), amount or 1)
+            elif kind == "leaves":
+                p = 1.0 if d["probability"] is None else d["probability"]
+                book.left_by[v][u] = max(book.left_by[v].get(u, 0.0), p)
         return book
 
     def copy(self) -> "RecipeBook":
@@ -63,6 +71,8 @@ class RecipeBook:
             other.avoid[a] = set(s)
         for a, s in self.needs.items():
             other.needs[a] = set(s)
+        for m, ways in self.left_by.items():
+            other.left_by[m] = dict(ways)
         return other
 
     def needed(self, action: str) -> dict[str, int]:

@@ -23,6 +23,8 @@ from ..envs.mars.world import PLACEABLE
 from .beliefs import RecipeBook
 
 CREATURES = ("cow", "zombie", "skeleton")
+TARGETED = ("collect", "drink", "attack", "eat", "go_to")
+"""Actions done on a target the player walks to and faces."""
 DEFAULT_PLACEABLE = ("grass", "sand", "path")
 EXPLORE = "explore"
 INVENTORY_CAP = 9
@@ -101,6 +103,7 @@ class Planner:
     placeable: set[str] = field(default_factory=lambda: set(DEFAULT_PLACEABLE))
     low: int = 3
     tries: dict[tuple[str, str], list[int]] = field(default_factory=dict)
+    left_tries: dict[tuple[str, str], list[int]] = field(default_factory=dict)
     judge: Callable[[frozenset[str], str], bool] | None = None
     """The world model, when there is one: asked about an action the planner's beliefs hold back."""
     advisor: Callable[[str], list[tuple[str, int | None, float | None]]] | None = None
@@ -122,6 +125,18 @@ class Planner:
                 entry = self.tries.setdefault((action, item), [0, 0])
                 entry[0] += 1
                 entry[1] += item in gained
+
+    def observe_left(self, action: str, success: bool, faced: str | None) -> None:
+        """Count, per collect believed to leave a material, how often a success of it left that
+        material faced: common sense's "a cut tree leaves grass" loses the planner's trust where a
+        cut tree leaves a path (else the planner cuts trees for ever to uncover grass)."""
+        if not success:
+            return
+        for material, ways in self.book.left_by.items():
+            if action in ways:
+                entry = self.left_tries.setdefault((action, material), [0, 0])
+                entry[0] += 1
+                entry[1] += faced == material
 
     def chance(self, action: str, item: str, believed: float) -> float:
         tries, gains = self.tries.get((action, item), (0, 0))
@@ -262,6 +277,25 @@ class Planner:
             return self._explore(25, station)
         return self._solve(view, f"do(place({station}))", chain, depth + 1)
 
+    def _uncover(self, view: View, material: str, chain, depth) -> Step | None:
+        """Toward a material not in reach by way of a collect believed to leave it where it worked
+        (water collected where it leaves lava), the cheapest, weighed by its chance as seen in this
+        episode (see :meth:`observe_left`; a way seen to fail at it is given up); None when no
+        such way is in reach."""
+        best = None
+        for way, believed in sorted(self.book.left_by.get(material, {}).items()):
+            tries, hits = self.left_tries.get((way, material), (0, 0))
+            p = (hits + 2 * believed) / (tries + 2)
+            if p < believed / 3 and tries * believed >= DISTRUST_AFTER:
+                continue
+            step = self._solve(view, f"do({way})", chain, depth + 1)
+            if step is None or not step.action or step.action == EXPLORE:
+                continue
+            cost = step.cost + 1 + (1 / max(p, 0.05) - 1) * 4
+            if best is None or cost < best.cost:
+                best = Step(step.action, cost, "", step.seek)
+        return best
+
     def _drop_false_beliefs(self, view: View, action: str) -> None:
         """The world model says ``action`` works now: what the beliefs required and is missing is not
         required after all."""
@@ -346,12 +380,17 @@ class Planner:
             reqs = Step("", 0, "")
         if reqs is None:
             return None
-        if reqs.action:
-            return Step(reqs.action, reqs.cost + 1, "", reqs.seek)
         name, _, arg = action.partition("(")
         arg = arg[:-1]
+        targeted = name in TARGETED and action != "eat(plant)"
+        away = targeted and not (view.has(f"facing({arg})") or view.has(f"reachable({arg})"))
+        uncovered = self._uncover(view, arg, chain, depth) if away and arg not in CREATURES else None
+        if reqs.action:
+            if self._reach_only and away and uncovered is None:
+                return None  # its requirements are in reach, its target is not
+            return Step(reqs.action, reqs.cost + 1, "", reqs.seek)
         avoid = self.book.avoid.get(action, set())
-        if name in ("collect", "drink", "attack", "eat", "go_to"):
+        if name in TARGETED:
             if action == "eat(plant)":
                 return Step(action, 3, "")  # a ripe one is in reach (see _tend_plant)
             target = arg
@@ -359,7 +398,10 @@ class Planner:
                 return Step(action, 1, "")
             if view.has(f"reachable({target})"):
                 return Step(action, 4 if target not in CREATURES else 8, "")
-            return self._explore(25 if target not in CREATURES else 60, target)
+            explore = self._explore(25 if target not in CREATURES else 60, target)
+            if uncovered is not None and (explore is None or uncovered.cost < explore.cost):
+                return uncovered
+            return explore
         if name == "place":
             facing = view.facing
             ground = set(PLANT_GROUND) if arg == "plant" else self.placeable

@@ -232,7 +232,18 @@ class AgentRun:
             return RecipeBook.from_kg(self.kg if self.kg is not None else build(self.rules, actions=self.actions))
         book = self.prior_book.copy()
         self._drop_disbelieved(book)
+        self._learn_what_is_left(book)
         return book
+
+    def _learn_what_is_left(self, book: RecipeBook) -> None:
+        """The model's word on what each collect leaves where it worked (its knowledge graph's
+        ``leaves`` edges) replaces common sense's: collecting water leaves lava, and lava quenches,
+        in a world where common sense knows neither. The planner reaches lava that way. A way
+        whose every rule is common sense's and learning refuted (see :meth:`_drop_disbelieved`)
+        is not one: a cut tree leaves a path, not grass."""
+        if self.aligner is None or self.kg is None or self.spec.knowledge_in != "model":
+            return
+        book.left_by = RecipeBook.from_kg(self.kg, refuted=self.aligner.refuted_effects).left_by
 
     def _drop_disbelieved(self, book: RecipeBook) -> None:
         """Take out of ``book`` each way to an item that common sense believes in and that learning
@@ -358,6 +369,8 @@ class AgentRun:
             else:
                 idle = 0
             planner.observe(t.action, t.success, _gained(t))
+            if isinstance(planner, Planner):
+                planner.observe_left(t.action, t.success, View.of(t.after).facing if t.after else None)
             self._note_surprise(t, planner)
             actions += 1
             self.tried.add(t.action)
@@ -381,6 +394,7 @@ class AgentRun:
                         planner.book = self._book()
                     else:
                         self._drop_disbelieved(planner.book)
+                        self._learn_what_is_left(planner.book)
                     if isinstance(planner, Planner):
                         planner.asked.clear()
             elif decision.predicted_ok is not None and decision.predicted_ok != t.success and not t.stochastic:
@@ -672,7 +686,7 @@ class AgentRun:
             if f.startswith("reachable(") and f.endswith(")"):
                 thing = f[10:-1]
                 for action in (f"collect({thing})",):
-                    if action not in self.tried and action not in blocked and thing not in ("cow", "zombie", "skeleton", "arrow", "plant", "ripe_plant"):
+                    if action not in self.tried and action not in blocked and thing not in NOT_COLLECTED:
                         options.append(action)
         return rng.choice(sorted(options)) if options else None
 
@@ -724,6 +738,8 @@ STOCK_ROUNDS = STOCK_CAP
 many of every item as any failure did (see AgentRun._stock_targets), so that an item held once at
 a failure reaches the cap in four rounds; rounds spent before any of it was held count too (with
 three rounds, spent before any coal was held, a table of four coal was never found)."""
+NOT_COLLECTED = ("cow", "zombie", "skeleton", "arrow", "plant", "ripe_plant")
+"""What is in reach but is no material to collect."""
 RETRIED = ("place", "make", "collect", "drink")
 """Kinds of action an experiment tries again after it has only ever failed."""
 

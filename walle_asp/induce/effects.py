@@ -121,7 +121,8 @@ def _inventory_effects(action, rows, drifting, background, total, passive_rate, 
         elsewhere = (background[effect] - seen) / max(1, total - len(rows))
         if item in drifting:
             elsewhere = max(elsewhere, passive_rate.get(effect, 0.0))
-        if freq >= MIN_CHANCE and freq >= 3 * elsewhere and (item not in drifting or seen >= 3):
+        unexplained = effect.startswith("gained(") and elsewhere == 0  # no other action, nor time passing, gave it
+        if freq >= MIN_CHANCE and freq >= 3 * elsewhere and (item not in drifting or seen >= 3 or unexplained):
             out.append(_candidate(f"r_{_slug(action)}_may_{_effect_slug(effect)}", action, effect, (), seen, learner, "may", freq))
     return out
 
