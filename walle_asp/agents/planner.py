@@ -382,9 +382,10 @@ class Planner:
             return None
         name, _, arg = action.partition("(")
         arg = arg[:-1]
-        targeted = name in TARGETED and action != "eat(plant)"
-        away = targeted and not (view.has(f"facing({arg})") or view.has(f"reachable({arg})"))
-        uncovered = self._uncover(view, arg, chain, depth) if away and arg not in CREATURES else None
+        away = name in TARGETED and action != "eat(plant)" and not (view.has(f"facing({arg})") or view.has(f"reachable({arg})"))
+        uncovered = None
+        if away and arg not in CREATURES and (self._reach_only or not reqs.action):
+            uncovered = self._uncover(view, arg, chain, depth)
         if reqs.action:
             if self._reach_only and away and uncovered is None:
                 return None  # its requirements are in reach, its target is not
