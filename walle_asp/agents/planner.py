@@ -139,8 +139,7 @@ class Planner:
                 entry[1] += faced == material
 
     def chance(self, action: str, item: str, believed: float) -> float:
-        tries, gains = self.tries.get((action, item), (0, 0))
-        return (gains + 2 * believed) / (tries + 2)
+        return _chance_seen(self.tries.get((action, item), (0, 0)), believed)
 
     def propose(self, facts: Iterable[str], unlocked: Iterable[str], blocked: set[str] = frozenset(), hurt: bool = False) -> Step | None:
         """The first action of the cheapest plan toward a goal, or ``explore`` when none is in reach.
@@ -256,9 +255,10 @@ class Planner:
     def _best_producer(self, view: View, item: str, n: int, chain, depth) -> Step | None:
         best = None
         for action, (amount, believed) in sorted(self.book.produces.get(item, {}).items()):
-            p = self.chance(action, item, believed)
-            if p < believed / 3 and self.tries.get((action, item), (0, 0))[0] * believed >= DISTRUST_AFTER:
+            seen = self.tries.get((action, item), (0, 0))
+            if _given_up(seen, believed):
                 continue
+            p = _chance_seen(seen, believed)
             step = self._solve(view, f"do({action})", chain, depth + 1)
             if step is None:
                 continue
@@ -284,10 +284,10 @@ class Planner:
         such way is in reach."""
         best = None
         for way, believed in sorted(self.book.left_by.get(material, {}).items()):
-            tries, hits = self.left_tries.get((way, material), (0, 0))
-            p = (hits + 2 * believed) / (tries + 2)
-            if p < believed / 3 and tries * believed >= DISTRUST_AFTER:
+            seen = self.left_tries.get((way, material), (0, 0))
+            if _given_up(seen, believed):
                 continue
+            p = _chance_seen(seen, believed)
             step = self._solve(view, f"do({way})", chain, depth + 1)
             if step is None or not step.action or step.action == EXPLORE:
                 continue
@@ -419,3 +419,15 @@ class Planner:
         if name == "sleep" and view.count("energy") >= 9:
             return None
         return Step(action, 1, "")
+
+
+def _chance_seen(seen: Sequence[int], believed: float) -> float:
+    """The chance of a believed outcome after ``seen`` = (tries, times it came), the belief
+    counting as two tries."""
+    tries, hits = seen
+    return (hits + 2 * believed) / (tries + 2)
+
+
+def _given_up(seen: Sequence[int], believed: float) -> bool:
+    """A way whose outcome came so seldom in its tries that it is no longer counted on."""
+    return _chance_seen(seen, believed) < believed / 3 and seen[0] * believed >= DISTRUST_AFTER

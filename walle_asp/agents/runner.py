@@ -231,9 +231,13 @@ class AgentRun:
         if self.spec.knowledge_in == "prompt" and self.rules is not None:
             return RecipeBook.from_kg(self.kg if self.kg is not None else build(self.rules, actions=self.actions))
         book = self.prior_book.copy()
+        self._revise(book)
+        return book
+
+    def _revise(self, book: RecipeBook) -> None:
+        """What learning changed in the planner's common-sense beliefs (knowledge in the model)."""
         self._drop_disbelieved(book)
         self._learn_what_is_left(book)
-        return book
 
     def _learn_what_is_left(self, book: RecipeBook) -> None:
         """The model's word on what each collect leaves where it worked (its knowledge graph's
@@ -393,8 +397,7 @@ class AgentRun:
                     if self.spec.knowledge_in == "prompt":
                         planner.book = self._book()
                     else:
-                        self._drop_disbelieved(planner.book)
-                        self._learn_what_is_left(planner.book)
+                        self._revise(planner.book)
                     if isinstance(planner, Planner):
                         planner.asked.clear()
             elif decision.predicted_ok is not None and decision.predicted_ok != t.success and not t.stochastic:
