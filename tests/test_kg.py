@@ -69,6 +69,16 @@ def test_chance_from_the_gloss():
     assert chance_of("certain") is None
 
 
+def test_an_edge_reads_the_chance_a_worlds_true_rule_states():
+    from walle_asp.glosses import edge_chance
+
+    assert edge_chance("collecting water leaves lava in front (probability 0.9)") == 0.9
+    assert edge_chance("collecting lava gives 2 drink (certain; a vital can also tick in the same step)") == 1.0
+    assert edge_chance("a placed table is in front (certain, unless a creature steps in front in the same step)") == 1.0
+    assert edge_chance("x (observed after 33% of successes)") == 0.33
+    assert edge_chance("uncertain talk") is None and chance_of("x (probability 0.9)") is None, "checking reads only the old forms"
+
+
 def test_an_action_that_must_face_its_target_is_read_facing_it():
     rules = gate_text("""
 % r_unripe: only a ripe plant in front can be eaten

@@ -77,7 +77,7 @@ def test_an_action_that_only_ever_failed_is_tried_again_once_more_is_held():
     from walle_asp.records import Transition
 
     run = AgentRun(AgentSpec(kind="walle"), "default", steps=50, seed=0)
-    poor = ["has(coal,1)", "has(health,9)", "facing(grass)"]
+    poor = ["has(coal,1)", "has(wood,2)", "has(health,9)", "facing(grass)"]
     for i in range(3):
         run._note_outcome(Transition(id=f"t{i}", before=poor, action="place(table)", success=False))
     rng = random.Random(0)
@@ -123,13 +123,13 @@ def test_a_richer_retry_doubles_up_to_the_inventory_cap_before_it_gives_up():
 
     run = AgentRun(AgentSpec(kind="walle"), "default", steps=50, seed=0)
     planner = run._proposer()
-    run._note_outcome(Transition(id="t1", before=["has(coal,1)", "facing(grass)"], action="place(table)", success=False))
+    run._note_outcome(Transition(id="t1", before=["has(coal,1)", "has(wood,2)", "facing(grass)"], action="place(table)", success=False))
     tried_with = []
     for _ in range(2 * INVENTORY_CAP):
         stock = run._stock_for_retries(planner)
         if not stock:
             break
-        held = [f"has(coal,{stock['coal']})", "facing(grass)"]
+        held = [f"has(coal,{stock['coal']})", f"has(wood,{stock.get('wood', INVENTORY_CAP)})", "facing(grass)"]
         assert run._achievement_retry(held, planner) == "place(table)"
         run._take_trial("place(table)", held, probe=False)
         tried_with.append(stock["coal"])
@@ -443,3 +443,50 @@ def test_what_learning_found_a_collect_leaves_reaches_the_planners_beliefs():
     assert run._book().left_by["lava"] == {"collect(water)": 1.0}, "seen every time: the model's word replaces common sense's"
     common = AgentRun(AgentSpec(kind="prior"), "survival_task", steps=50, seed=0)
     assert "lava" not in common._book().left_by, "no learning: common sense stands"
+
+
+def test_a_way_to_an_item_learning_found_joins_the_planners_beliefs_at_its_chance():
+    from walle_asp.records import Transition
+
+    run = AgentRun(AgentSpec(kind="walle"), "survival_task", steps=50, seed=0)
+    assert "collect(lava)" not in run._book().produces["drink"], "common sense: lava is no drink"
+    lava = [Transition(id=f"t{i}", before=[f"has(drink,{3 + i % 2})", "has(sapling,1)", "facing(lava)"], action="collect(lava)", success=True,
+                       after=[f"has(drink,{5 + i % 2})", "has(sapling,1)", "facing(lava)"]) for i in range(4)]
+    run._learn(lava)
+    assert run._book().produces["drink"]["collect(lava)"] == (2, 1.0)
+    assert run._book().produces["wood"] == run.prior_book.produces["wood"], "what common sense knows stays as it was"
+
+
+def test_the_oracle_plans_with_what_the_worlds_true_rules_say_is_produced_and_left():
+    oracle = AgentRun(AgentSpec(kind="oracle"), "survival_task", steps=50, seed=0)
+    book = oracle._book()
+    assert book.produces["drink"]["collect(lava)"][0] == 2
+    assert book.left_by["lava"] == {"collect(water)": 0.9, "drink(water)": 0.9}, "true: water drunk leaves lava nine times in ten"
+    assert book.produces["drink"]["collect(lava)"] == (2, 1.0), "certain but for a vital ticking in the same step"
+    assert "lava" not in AgentRun(AgentSpec(kind="prior"), "survival_task", steps=50, seed=0)._book().left_by
+
+
+def test_a_failure_common_sense_explains_by_what_was_lacking_is_not_put_to_a_richer_test():
+    from walle_asp.records import Transition
+
+    run = AgentRun(AgentSpec(kind="walle"), "default", steps=50, seed=0)
+    planner = run._proposer()
+    no_iron = ["has(coal,1)", "has(wood,2)", "has(health,9)", "near(table)", "near(furnace)", "facing(grass)"]
+    run._note_outcome(Transition(id="t1", before=no_iron, action="make(iron_pickaxe)", success=False))
+    assert "make(iron_pickaxe)" not in run.richest_failure
+    assert run._stock_for_retries(planner) == {}, "more wood would still lack the iron"
+    assert run._retry(no_iron + ["has(wood,5)"]) == []
+    with_iron = no_iron + ["has(iron,1)"]
+    run._note_outcome(Transition(id="t2", before=with_iron, action="make(iron_pickaxe)", success=False))
+    assert run._stock_for_retries(planner) == {"coal": 2, "iron": 2, "wood": 4}, "a failure common sense cannot explain is"
+
+
+def test_energy_from_sleep_is_no_surprise_to_confirm_and_a_drink_from_lava_is():
+    from walle_asp.records import Transition
+
+    run = AgentRun(AgentSpec(kind="walle"), "default", steps=50, seed=0)
+    planner = run._proposer()
+    run._note_surprise(Transition(id="t1", before=["has(energy,3)"], action="sleep", success=True, after=["has(energy,4)"]), planner)
+    run._note_surprise(Transition(id="t2", before=["has(drink,3)", "facing(lava)"], action="collect(lava)", success=True, after=["has(drink,5)", "facing(lava)"]), planner)
+    assert run.surprises == {"collect(lava)": (1, frozenset({"drink"}))}
+    assert run._confirmations(["reachable(lava)", "reachable(grass)"], set()) == ["collect(lava)"]

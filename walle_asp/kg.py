@@ -28,7 +28,7 @@ import clingo.ast as A
 import networkx as nx
 
 from .astwalk import ground_text, walk
-from .glosses import chance_of
+from .glosses import edge_chance
 from .records import RuleFileHeader, RuleSet, Transition, atomic_write_text
 from .solver import Source, parse_ast
 
@@ -200,7 +200,7 @@ def build(rulesets: RuleSet | Sequence[RuleSet], transitions: Sequence[Transitio
         for rule_id, kind, effect in model.effects(probe, action):
             probability = None
             if kind == "may":
-                probability = chance_of(glosses.get(rule_id, ""))
+                probability = edge_chance(glosses.get(rule_id, ""))
                 probability = 0.5 if probability is None else probability
             left = re.fullmatch(r"becomes\(facing\(([a-z_][a-z0-9_]*)\)\)", effect)
             if left and action.startswith(("collect(", "drink(")) and left.group(1) != action.split("(", 1)[1][:-1]:

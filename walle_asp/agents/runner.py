@@ -11,9 +11,12 @@
   an action again that gave what it is not believed to give, for a second sighting); with
   drink or food at PARCHED and every source of it in reach given up, it does so whatever its
   health and before any achievement. A place or make that only ever failed is retried holding
-  twice what its richest failure held (see ``AgentRun._stock_targets``). A common-sense way to an
-  item that learning refuted leaves the planner's beliefs (see ``AgentRun._drop_disbelieved``).
-* ``oracle``: the same planner with MPC against the world's true rules: the ceiling.
+  twice what its richest failure held, unless an unrefuted common-sense rule explains its
+  failures by what was lacking (see ``AgentRun._stock_targets``). A common-sense way to an item
+  that learning refuted leaves the planner's beliefs (see ``AgentRun._drop_disbelieved``); a way
+  learnt, and what a learnt collect leaves, join them (``_learn_what_gives``, ``_learn_what_is_left``).
+* ``oracle``: the same planner with MPC against the world's true rules, its beliefs revised by
+  their knowledge graph as WALL-E's are by the learnt one: the ceiling.
 
 Where the knowledge sits (``knowledge_in``): ``model`` (the paper's best: the planner keeps common
 sense and is corrected by the model's feedback) or ``prompt`` (the planner's beliefs are read off
@@ -179,6 +182,7 @@ class AgentRun:
         self.prior = prior or _prior_rules()
         self.actions = action_universe(self.world)
         self.prior_kg = build(self.prior, actions=self.actions)
+        self._prior_ids = frozenset(r.id for r in self.prior.rules)
         self.prior_book = RecipeBook.from_kg(self.prior_kg)
         self.rules: RuleSet | None = None
         self.aligner: Aligner | None = None
@@ -235,19 +239,35 @@ class AgentRun:
         return book
 
     def _revise(self, book: RecipeBook) -> None:
-        """What learning changed in the planner's common-sense beliefs (knowledge in the model)."""
+        """What learning changed in the planner's common-sense beliefs (knowledge in the model; for
+        the oracle, what the world's true rules say)."""
         self._drop_disbelieved(book)
+        self._learn_what_gives(book)
         self._learn_what_is_left(book)
+
+    def _learn_what_gives(self, book: RecipeBook) -> None:
+        """Ways to an item that learning found (the model's knowledge graph's ``produces`` edges
+        resting on learnt rules) join the planner's beliefs at their observed chance and amount,
+        in place of common sense's word on the same way: in ``survival_task`` lava quenches, two
+        drink a time, while the planner believed in no source but cows. The oracle's model is the
+        world's truth: every way it knows joins."""
+        if self.kg is None or self.spec.knowledge_in != "model":
+            return
+        for action, item, d in self.kg.edges("produces"):
+            if "(" not in action or not d["rules"] or set(d["rules"]) & self._prior_ids:
+                continue  # a bare primitive (``do``) gives what it faces: no way the planner can aim
+            book.produces[item][action] = (d["amount"] or 1, 1.0 if d["probability"] is None else d["probability"])
 
     def _learn_what_is_left(self, book: RecipeBook) -> None:
         """The model's word on what each collect leaves where it worked (its knowledge graph's
         ``leaves`` edges) replaces common sense's: collecting water leaves lava, and lava quenches,
         in a world where common sense knows neither. The planner reaches lava that way. A way
         whose every rule is common sense's and learning refuted (see :meth:`_drop_disbelieved`)
-        is not one: a cut tree leaves a path, not grass."""
-        if self.aligner is None or self.kg is None or self.spec.knowledge_in != "model":
+        is not one: a cut tree leaves a path, not grass. The oracle's are the world's own."""
+        if self.kg is None or self.spec.knowledge_in != "model":
             return
-        book.left_by = RecipeBook.from_kg(self.kg, refuted=self.aligner.refuted_effects).left_by
+        refuted = self.aligner.refuted_effects if self.aligner is not None else frozenset()
+        book.left_by = RecipeBook.from_kg(self.kg, refuted=refuted).left_by
 
     def _drop_disbelieved(self, book: RecipeBook) -> None:
         """Take out of ``book`` each way to an item that common sense believes in and that learning
@@ -502,15 +522,25 @@ class AgentRun:
         if t.success:
             self.succeeded.add(t.action)
             self.richest_failure.pop(t.action, None)
-        elif t.action_name in RETRIED and t.action not in self.succeeded:
+        elif t.action_name in RETRIED and t.action not in self.succeeded and not self._as_believed(t):
             self.stock_since[t.action] = self.env.step_count
             self._raise_richest(t.action, t.before)
+
+    def _as_believed(self, t: Transition) -> bool:
+        """A failed place or make that a common-sense rule no observation refuted explains by an
+        item or a station it lacked (an iron pickaxe tried with no iron): no guess to put to a
+        richer test (a retry holding eight wood would still lack the iron). Sources of drink and
+        food are tried again whatever is said of them."""
+        if self.model is None or self.aligner is None or not t.action.startswith(("place(", "make(")):
+            return False
+        judgement = self.model.check(sorted(t.before), t.action)
+        return not judgement.ok and any(r.rule in self._prior_ids and r.kind in ("count", "need") for r in judgement.missing)
 
     def _note_surprise(self, t: Transition, planner) -> None:
         book = getattr(planner, "book", None)
         if not t.success or book is None:
             return
-        unexpected = {item for item in _gained(t) - {"health"} if t.action not in book.produces.get(item, {})}
+        unexpected = {item for item in _gained(t) - {"health"} - COUNTED_ON.get(t.action, set()) if t.action not in book.produces.get(item, {})}
         if unexpected:
             n, items = self.surprises.get(t.action, (0, frozenset()))
             self.surprises[t.action] = (n + 1, items | unexpected)
@@ -743,6 +773,9 @@ a failure reaches the cap in four rounds; rounds spent before any of it was held
 three rounds, spent before any coal was held, a table of four coal was never found)."""
 NOT_COLLECTED = ("cow", "zombie", "skeleton", "arrow", "plant", "ripe_plant")
 """What is in reach but is no material to collect."""
+COUNTED_ON = {"sleep": {"energy"}, "shelter": {"energy"}}
+"""What an action is done for by the planner's survival itself, though no rule says it gives it: no
+surprise to confirm (a sleep "confirmed" by day in the open is a zombie's blow of seven)."""
 RETRIED = ("place", "make", "collect", "drink")
 """Kinds of action an experiment tries again after it has only ever failed."""
 
