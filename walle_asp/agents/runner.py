@@ -242,6 +242,8 @@ class AgentRun:
         """What learning changed in the planner's common-sense beliefs (knowledge in the model; for
         the oracle, what the world's true rules say)."""
         self._drop_disbelieved(book)
+        if self.kg is None or self.spec.knowledge_in != "model":
+            return
         self._learn_what_gives(book)
         self._learn_what_is_left(book)
 
@@ -251,8 +253,6 @@ class AgentRun:
         in place of common sense's word on the same way: in ``survival_task`` lava quenches, two
         drink a time, while the planner believed in no source but cows. The oracle's model is the
         world's truth: every way it knows joins."""
-        if self.kg is None or self.spec.knowledge_in != "model":
-            return
         for action, item, d in self.kg.edges("produces"):
             if "(" not in action or not d["rules"] or set(d["rules"]) & self._prior_ids:
                 continue  # a bare primitive (``do``) gives what it faces: no way the planner can aim
@@ -264,8 +264,6 @@ class AgentRun:
         in a world where common sense knows neither. The planner reaches lava that way. A way
         whose every rule is common sense's and learning refuted (see :meth:`_drop_disbelieved`)
         is not one: a cut tree leaves a path, not grass. The oracle's are the world's own."""
-        if self.kg is None or self.spec.knowledge_in != "model":
-            return
         refuted = self.aligner.refuted_effects if self.aligner is not None else frozenset()
         book.left_by = RecipeBook.from_kg(self.kg, refuted=refuted).left_by
 
