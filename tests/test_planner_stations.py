@@ -82,3 +82,25 @@ def test_a_collect_that_keeps_leaving_something_else_is_no_longer_a_way_to_uncov
     for _ in range(5):
         planner.observe_left("collect(tree)", True, "lava")
     assert planner.propose(thirsty, set(), set()).action == "collect(tree)"
+
+
+def test_a_make_to_be_probed_is_planned_for_without_the_one_station_there_is_no_way_to():
+    planner = _planner()
+    planner.book.produces["stone"] = {}  # no stone, so no furnace: "iron pickaxe needs a furnace" blocks every plan
+    facts = VITALS + ["has(wood,1)", "has(coal,1)", "has(wood_pickaxe,1)", "has(stone_pickaxe,1)", "reachable(iron)", "reachable(table)", "facing(grass)"]
+    assert planner.propose(facts, set(), set()) is None, "no way to a furnace, no plan"
+    planner.probing = {"make(iron_pickaxe)"}
+    assert planner.propose(facts, set(), set()).action == "collect(iron)", "what the make takes is gathered"
+    assert planner.propose(facts + ["has(iron,1)"], set(), set()).action == "go_to(table)", "and the station there is a way to is gone to"
+    planner.book.produces["wood"] = {}
+    assert planner.propose([f for f in facts if f != "has(wood,1)"] + ["has(iron,1)"], set(), set()) is None, "only a station is waived, not an item"
+
+
+def test_the_makes_to_probe_are_those_not_unlocked_and_never_tried():
+    run = AgentRun(AgentSpec(kind="walle"), "default", steps=50, seed=0)
+    planner = run._proposer()
+    assert {"make(iron_pickaxe)", "make(wood_sword)"} <= run._to_probe(planner)
+    run.tried.add("make(iron_pickaxe)")
+    run.probed.add("make(wood_sword)")
+    assert not {"make(iron_pickaxe)", "make(wood_sword)"} & run._to_probe(planner)
+    assert all(a.startswith("make(") for a in run._to_probe(planner))

@@ -112,6 +112,9 @@ class Planner:
     asked: set[str] = field(default_factory=set)
     stock: dict[str, int] = field(default_factory=dict)
     """Items to hold at least so many of, besides the achievements' own needs (an experiment's)."""
+    probing: set[str] = field(default_factory=set)
+    """Makes the agent means to try once before believing all they need (see AgentRun._belief_probe):
+    planned for without the one station among several the planner sees no way to."""
     dusk: bool = False
     """Set by the agent's loop: night falls within a few steps."""
     _reach_only: bool = field(default=False, init=False, repr=False)
@@ -322,9 +325,13 @@ class Planner:
                 first = first or (step if step.action else None)
         stations = sorted(self.book.nearby.get(action, ()))
         keep = any(view.has(f"near({s})") for s in stations)
+        waived = action not in self.probing or len(stations) < 2
         for station in stations:
             if not view.has(f"near({station})"):
                 step = self._station(view, station, keep, chain, depth)
+                if step is None and not waived:
+                    waived = True  # the probe tries the make without it
+                    continue
                 if step is None:
                     return None
                 total += step.cost

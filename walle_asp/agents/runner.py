@@ -12,7 +12,10 @@
   drink or food at PARCHED and every source of it in reach given up, it does so whatever its
   health and before any achievement. A place or make that only ever failed is retried holding
   twice what its richest failure held, unless an unrefuted common-sense rule explains its
-  failures by what was lacking (see ``AgentRun._stock_targets``). A common-sense way to an item
+  failures by what was lacking (see ``AgentRun._stock_targets``). A make never tried that the
+  beliefs hold back by one station they see no way to is planned for without it and tried once
+  (see ``AgentRun._belief_probe``: in Mars's ``task`` an iron pickaxe needs no furnace, whose stone
+  takes an iron pickaxe). A common-sense way to an item
   that learning refuted leaves the planner's beliefs (see ``AgentRun._drop_disbelieved``); a way
   learnt, and what a learnt collect leaves, join them (``_learn_what_gives``, ``_learn_what_is_left``).
 * ``oracle``: the same planner with MPC against the world's true rules, its beliefs revised by
@@ -350,6 +353,7 @@ class AgentRun:
             curious = can_experiment and (health >= SAFE_HEALTH or bool(parched))
             if isinstance(planner, Planner):
                 planner.stock = self._stock_for_retries(planner) if curious else {}
+                planner.probing = self._to_probe(planner) if curious else set()
                 planner.dusk = 0 < steps_to_night(now, DUSK) <= DUSK
             retry = self._achievement_retry(facts, planner, parched) if curious else None
             probe = retry is None and curious and isinstance(planner, Planner)
@@ -650,10 +654,21 @@ class AgentRun:
         self.stock_since[action] = self.env.step_count
         self._raise_richest(action, facts)
 
+    def _to_probe(self, planner: Planner) -> set[str]:
+        """The makes :meth:`_belief_probe` may yet try: not unlocked, never tried in this run."""
+        out = set()
+        for achievement in planner.achievements:
+            kind, _, what = achievement.partition("_")
+            action = f"{kind}({what})"
+            if kind == "make" and achievement not in self.env.engine.unlocked and action not in self.probed and action not in self.tried:
+                out.add(action)
+        return out
+
     def _belief_probe(self, facts: Sequence[str], planner: Planner) -> str | None:
         """A make not yet unlocked and never tried in this run that the beliefs hold back by one
         station only, every item at hand and another station near: tried once before that station
-        is paid for (a furnace of four iron that the make never needed). Booked by :meth:`_take_trial`."""
+        is paid for (a furnace of four iron that the make never needed); the planner gathers toward
+        it without a station it sees no way to (see :meth:`_to_probe`). Booked by :meth:`_take_trial`."""
         view = View.of(facts)
         for achievement in planner.achievements:
             kind, _, what = achievement.partition("_")
