@@ -24,7 +24,7 @@ def test_by_the_table_with_the_furnace_far_the_planner_places_a_furnace_here():
 
 
 def test_by_the_furnace_with_the_table_far_the_planner_places_a_table_here():
-    facts = READY + ["has(wood,2)"] + AROUND + ["near(furnace)", "near(grass)"]
+    facts = READY + ["has(wood,3)"] + AROUND + ["near(furnace)", "near(grass)"]  # two for the table, one for the pickaxe
     step = _planner().propose([f for f in facts if f != "has(wood,1)"], set(), set())
     assert step.action == "place(table)", step
 
@@ -104,3 +104,13 @@ def test_the_makes_to_probe_are_those_not_unlocked_and_never_tried():
     run.probed.add("make(wood_sword)")
     assert not {"make(iron_pickaxe)", "make(wood_sword)"} & run._to_probe(planner)
     assert all(a.startswith("make(") for a in run._to_probe(planner))
+
+
+def test_a_station_placed_for_a_make_leaves_enough_of_what_the_make_needs():
+    planner = _planner()
+    planner.book.consumes["place(table)"] = {"coal": 4}  # survival_task: a table of four coal
+    planner.book.requires["place(table)"] = {"coal": 4}
+    facts = VITALS + ["has(wood,1)", "has(iron,1)", "has(wood_pickaxe,1)", "has(stone_pickaxe,1)", "near(furnace)", "reachable(furnace)", "reachable(coal)", "facing(grass)", "near(grass)"]
+    step = planner.propose(facts + ["has(coal,4)"], set(), set())
+    assert step.action == "collect(coal)", "four coal would all go into the table, none left for the pickaxe"
+    assert planner.propose(facts + ["has(coal,5)"], set(), set()).action == "place(table)"

@@ -316,15 +316,21 @@ class Planner:
         """The first unmet requirement's step, Step('', 0) when all are met, None when one cannot be."""
         total = 0.0
         first: Step | None = None
-        for item, k in sorted(self.book.needed(action).items()):
+        stations = sorted(self.book.nearby.get(action, ()))
+        keep = any(view.has(f"near({s})") for s in stations)
+        needed = self.book.needed(action)
+        for station in stations:  # a station to be placed for it uses up what it may need too
+            if not view.has(f"near({station})") and station in PLACEABLE and (keep or not view.has(f"reachable({station})")):
+                for item, k in self.book.consumes.get(f"place({station})", {}).items():
+                    if item in needed:
+                        needed[item] += k
+        for item, k in sorted(needed.items()):
             if view.count(item) < k:
                 step = self._solve(view, f"have({item},{k})", chain, depth + 1)
                 if step is None:
                     return None
                 total += step.cost
                 first = first or (step if step.action else None)
-        stations = sorted(self.book.nearby.get(action, ()))
-        keep = any(view.has(f"near({s})") for s in stations)
         waived = action not in self.probing or len(stations) < 2
         for station in stations:
             if not view.has(f"near({station})"):
