@@ -99,10 +99,10 @@ def test_a_make_to_be_probed_is_planned_for_without_the_one_station_there_is_no_
 def test_the_makes_to_probe_are_those_not_unlocked_and_never_tried():
     run = AgentRun(AgentSpec(kind="walle"), "default", steps=50, seed=0)
     planner = run._proposer()
-    assert {"make(iron_pickaxe)", "make(wood_sword)"} <= run._to_probe(planner)
+    assert {"make(iron_pickaxe)", "make(wood_sword)"} <= set(run._to_probe(planner))
     run.tried.add("make(iron_pickaxe)")
     run.probed.add("make(wood_sword)")
-    assert not {"make(iron_pickaxe)", "make(wood_sword)"} & run._to_probe(planner)
+    assert not {"make(iron_pickaxe)", "make(wood_sword)"} & set(run._to_probe(planner))
     assert all(a.startswith("make(") for a in run._to_probe(planner))
 
 

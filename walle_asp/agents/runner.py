@@ -353,7 +353,7 @@ class AgentRun:
             curious = can_experiment and (health >= SAFE_HEALTH or bool(parched))
             if isinstance(planner, Planner):
                 planner.stock = self._stock_for_retries(planner) if curious else {}
-                planner.probing = self._to_probe(planner) if curious else set()
+                planner.probing = set(self._to_probe(planner)) if curious else set()
                 planner.dusk = 0 < steps_to_night(now, DUSK) <= DUSK
             retry = self._achievement_retry(facts, planner, parched) if curious else None
             probe = retry is None and curious and isinstance(planner, Planner)
@@ -654,14 +654,15 @@ class AgentRun:
         self.stock_since[action] = self.env.step_count
         self._raise_richest(action, facts)
 
-    def _to_probe(self, planner: Planner) -> set[str]:
-        """The makes :meth:`_belief_probe` may yet try: not unlocked, never tried in this run."""
-        out = set()
+    def _to_probe(self, planner: Planner) -> list[str]:
+        """The makes :meth:`_belief_probe` may yet try, in the achievements' order: not unlocked,
+        never tried in this run."""
+        out = []
         for achievement in planner.achievements:
             kind, _, what = achievement.partition("_")
             action = f"{kind}({what})"
             if kind == "make" and achievement not in self.env.engine.unlocked and action not in self.probed and action not in self.tried:
-                out.add(action)
+                out.append(action)
         return out
 
     def _belief_probe(self, facts: Sequence[str], planner: Planner) -> str | None:
@@ -670,11 +671,7 @@ class AgentRun:
         is paid for (a furnace of four iron that the make never needed); the planner gathers toward
         it without a station it sees no way to (see :meth:`_to_probe`). Booked by :meth:`_take_trial`."""
         view = View.of(facts)
-        for achievement in planner.achievements:
-            kind, _, what = achievement.partition("_")
-            action = f"{kind}({what})"
-            if kind != "make" or achievement in self.env.engine.unlocked or action in self.probed or action in self.tried:
-                continue
+        for action in self._to_probe(planner):
             short = [i for i, k in planner.book.needed(action).items() if view.count(i) < k]
             stations = planner.book.nearby.get(action, ())
             away = [s for s in stations if not view.has(f"near({s})")]
