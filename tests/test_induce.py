@@ -411,7 +411,7 @@ def test_a_make_never_seen_to_work_may_lack_a_station_and_not_a_tool():
         T(7, ["has(wood,1)", "has(coal,4)", "has(stone,1)"], sword, False),
         T(8, ["has(wood,1)", "has(coal,5)", "has(stone,1)"], sword, False),
     ]
-    _assert_lighter(seen, sword, "r_make_wood_sword_no_near_furnace", "r_make_wood_sword_lacks_wood_pickaxe_1_lacks_wood_sword_1")
+    _assert_lighter(seen, sword, "r_make_wood_sword_no_near_furnace", "r_make_wood_sword_lacks_wood_pickaxe_1")
 
 
 def test_the_time_of_day_weighs_more_as_a_cause_than_a_station_missing():
@@ -524,3 +524,14 @@ def test_for_an_action_the_prior_names_no_requirement_for_every_suspect_stays():
     believed = ModeBias(suspect_tools={"collect": ("wood_pickaxe",), "drink": ()})
     assert ids(failure_candidates(data, believed, actions=["drink(water)"])) == ["r_drink_water_lacks_iron_sword_1"], "a kind the prior has beliefs about: the tool first"
     assert ids(failure_candidates(data, ModeBias(), actions=["drink(water)"])) == ["r_drink_water_lacks_iron_sword_1"], "no prior given: as before"
+
+
+def test_a_make_is_never_said_to_need_what_it_makes():
+    swords = [T(i, ["has(wood,1)", "has(stone,1)", "near(table)"], "make(stone_sword)", False) for i in range(1, 4)]
+    other = [T(9, ["has(wood,2)", "near(table)", "near(furnace)"], "make(wood_pickaxe)", True, ["has(wood,1)", "has(wood_pickaxe,1)", "near(table)", "near(furnace)"])]
+    cands = failure_candidates(swords + other)
+    assert cands, "the failures are still explained"
+    assert not [c.rule.id for c in cands if "lacks_stone_sword" in c.rule.id or "lacks_x" in c.rule.id]
+    # of the tools missing at every failure, the sword itself is no suspect; the others still are
+    assert "r_make_stone_sword_lacks_wood_pickaxe_1" in ids(cands)
+    assert "r_make_stone_sword_no_near_furnace" in ids(cands)

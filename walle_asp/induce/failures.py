@@ -329,6 +329,21 @@ def _missing_tools(views, fail_idx, fail_mask, roles: ItemRoles, bias: ModeBias,
     return [(tuple(missing[: bias.max_specific_literals]), fail_mask, True)] if missing else []
 
 
+def _without_the_product(found: list[tuple[tuple[Literal, ...], int, bool]], product: str | None) -> list[tuple[tuple[Literal, ...], int, bool]]:
+    """The bodies for a make of ``product`` that do not blame the want of the product itself: such
+    a make could never give the first one, and every make of a world is reachable (Mars's
+    constraints), so the literal only ever fits by chance (w912: "make(X) fails with no X held and
+    no skeleton in reach", lifted, held on every make seen). A body found consistent as a whole
+    goes with it; a conjunction of suspect tools (any one of which may be what is missing) only
+    loses that suspect."""
+    out = []
+    for literals, pos, suspects in found:
+        kept = tuple(lit for lit in literals if not (lit.family == "lacks" and lit.subject == product))
+        if kept == literals or (suspects and kept):
+            out.append((kept, pos, suspects))
+    return out
+
+
 def failure_candidates(
     transitions: Sequence[Transition],
     bias: ModeBias = ModeBias(),
@@ -369,6 +384,8 @@ def failure_candidates(
                 enumerate_bodies = bool(found) and maker
         if enumerate_bodies:
             found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker, name))
+        if name == "make":
+            found = _without_the_product(found, _argument(action))
         weighed = [(literals, pos, _weight(literals, consumed, roles, suspects, bias.weak_fluent_names, name)) for literals, pos, suspects in found]
         weighed.sort(key=lambda f: (-f[1].bit_count(), f[2], [lit.sort_key for lit in f[0]]))
         argument = _argument(action) if bias.lift else None
