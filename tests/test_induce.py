@@ -535,3 +535,5 @@ def test_a_make_is_never_said_to_need_what_it_makes():
     # of the tools missing at every failure, the sword itself is no suspect; the others still are
     assert "r_make_stone_sword_lacks_wood_pickaxe_1" in ids(cands)
     assert "r_make_stone_sword_no_near_furnace" in ids(cands)
+    # the mode bias declares which actions give their argument
+    assert "r_make_x_lacks_x_1_lacks_wood_pickaxe_1" in ids(failure_candidates(swords + other, ModeBias(making_actions=())))

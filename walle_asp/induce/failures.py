@@ -384,7 +384,7 @@ def failure_candidates(
                 enumerate_bodies = bool(found) and maker
         if enumerate_bodies:
             found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker, name))
-        if name == "make":
+        if name in bias.making_actions:
             found = _without_the_product(found, _argument(action))
         weighed = [(literals, pos, _weight(literals, consumed, roles, suspects, bias.weak_fluent_names, name)) for literals, pos, suspects in found]
         weighed.sort(key=lambda f: (-f[1].bit_count(), f[2], [lit.sort_key for lit in f[0]]))

@@ -62,6 +62,9 @@ class ModeBias(BaseModel):
     station_actions: tuple[str, ...] = ("place",)
     """Actions that put their argument down near the player: what a missing-nearby literal is
     likeliest to be about (see failures._weight)."""
+    making_actions: tuple[str, ...] = ("make",)
+    """Actions that give the player their argument: no failure body blames the want of the
+    argument itself (see failures._without_the_product)."""
     max_candidates_per_action: int = 60
     suspect_tools: dict[str, tuple[str, ...]] | None = None
     """Per action kind (``collect``), the tools its requirements are about, as the prior knows them
