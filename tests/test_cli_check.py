@@ -83,3 +83,33 @@ def test_fmt_refuses_a_bad_file_and_leaves_it(write, cli):
     bad = write("b.lp", "fails(r_b T) :- occurs(T, y).\n")
     code, _, err = cli("fmt", bad)
     assert code == 2 and f"{bad}:1:" in err and bad.read_text() == "fails(r_b T) :- occurs(T, y).\n"
+
+
+NOTHING_FAILS = "fails(r_never, T) :- occurs(T, make(diamond_sword)).\n"
+TABLE_WOOD = "fails(r_table_wood, T) :- occurs(T, place(table)), count(T, wood, N), N < 2.\n"
+
+
+def test_baseline_gives_the_cover_rate_of_what_it_mispredicts(write, cli, tmp_path):
+    rules, base = write("learnt.lp", TABLE_WOOD), write("prior.lp", NOTHING_FAILS)
+    tr = tmp_path / "t.jsonl"
+    write_transitions(tr, TRANSITIONS)
+    code, out, err = cli("check", rules, "-t", tr, "--baseline", base, "--json")
+    assert code == 0, err
+    # the baseline predicts every action to work: it mispredicts the deterministic failures t1, t4,
+    # t7 and t8; a table needs two wood predicts t1 and t4 (t7 is a make, t8 held five wood)
+    assert json.loads(out)["baseline"] == {"files": [str(base)], "accuracy_deterministic": 3 / 7, "mispredicted_deterministic": 4, "covered": 2, "cover_rate": 0.5}
+    code, out, _ = cli("check", rules, "-t", tr, "--baseline", base)
+    assert code == 0 and f"baseline ({base}): mispredicts 4 deterministic transition(s)" in out and "predict 2 of them right: cover rate 0.5000" in out
+    code, out, _ = cli("check", base, "-t", tr, "--baseline", base)
+    assert "predict 0 of them right: cover rate 0.0000" in out
+
+
+def test_baseline_needs_transitions_and_a_good_file(write, cli, tmp_path):
+    rules = write("learnt.lp", TABLE_WOOD)
+    code, _, err = cli("check", rules, "--baseline", write("prior.lp", NOTHING_FAILS))
+    assert code == 2 and "--baseline needs --transitions" in err
+    tr = tmp_path / "t.jsonl"
+    write_transitions(tr, TRANSITIONS)
+    bad = write("bad.lp", NOTHING_FAILS + "fails(r_b T) :- occurs(T, y).\n")
+    code, _, err = cli("check", rules, "-t", tr, "--baseline", bad)
+    assert code == 2 and f"{bad}:2:" in err and "syntax error" in err

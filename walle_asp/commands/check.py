@@ -1,4 +1,10 @@
-"""``walle-asp check RULES.lp [MORE.lp ...] [--transitions T.jsonl ...] [--json]``."""
+"""``walle-asp check RULES.lp [MORE.lp ...] [--transitions T.jsonl ...] [--baseline BASE.lp ...] [--json]``.
+
+With ``--baseline`` (the common-sense prior, ``rules/mars/commonsense.lp``), the baseline's rule
+files are checked on the same transitions too, and the report adds the cover rate: of the
+deterministic transitions the baseline mispredicts, the share the rules predict right (issue 5's
+measure of what learning corrected).
+"""
 
 from __future__ import annotations
 
@@ -13,6 +19,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("rules", nargs="+", metavar="RULES.lp", help="rule files, loaded together")
     p.add_argument("--transitions", "-t", nargs="+", default=[], metavar="T.jsonl", help="transition files (JSONL)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--baseline", nargs="+", default=[], metavar="BASE.lp", help="rule files to compare with on the same transitions (e.g. rules/mars/commonsense.lp): adds the cover rate, the share of the deterministic transitions they mispredict that RULES predict right")
     p.add_argument("--all", action="store_true", help="list every rule, also those that never fire")
     p.add_argument("--timeout", type=float, default=120.0, help="solver time limit in seconds (default 120)")
 
@@ -21,7 +28,7 @@ def _pct(x: float | None) -> str:
     return "n/a" if x is None else f"{x:.4f}"
 
 
-def _print_text(report, rulesets, verbose: bool = False) -> None:
+def _print_text(report, rulesets, verbose: bool = False, baseline: dict | None = None) -> None:
     n_rules = sum(1 for rs in rulesets for r in rs.rules if r.kind != "aux")
     print(f"{len(rulesets)} rule file(s), {n_rules} rule(s): gate passed")
     if not report.transitions:
@@ -47,17 +54,43 @@ def _print_text(report, rulesets, verbose: bool = False) -> None:
         print(f"mispredicted ({len(report.mispredicted)}): {shown}")
     for e in report.explanations:
         print(f"{e.rule} contradicts {e.transition}: fired on {', '.join(e.facts)}")
+    if baseline is not None:
+        files = ", ".join(baseline["files"])
+        if baseline["mispredicted_deterministic"]:
+            print(f"baseline ({files}): mispredicts {baseline['mispredicted_deterministic']} deterministic transition(s), deterministic accuracy {_pct(baseline['accuracy_deterministic'])}; "
+                  f"these rules predict {baseline['covered']} of them right: cover rate {_pct(baseline['cover_rate'])}")
+        else:
+            print(f"baseline ({files}): mispredicts no deterministic transition (cover rate n/a)")
     print("ok" if report.ok else "FAILED: some rule contradicts a transition")
+
+
+def _compare(base_report, report, transitions, paths) -> dict:
+    """The baseline's figures on the same transitions, and the cover rate of the rules against it."""
+    from ..align import cover_rate
+
+    rate, wrong = cover_rate(base_report, report, transitions)
+    deterministic = {t.id for t in transitions if not t.stochastic}
+    still = len(set(base_report.mispredicted) & deterministic & set(report.mispredicted))
+    return {
+        "files": [str(p) for p in paths],
+        "accuracy_deterministic": base_report.accuracy_deterministic,
+        "mispredicted_deterministic": wrong,
+        "covered": wrong - still,
+        "cover_rate": rate,
+    }
 
 
 def run(args: argparse.Namespace) -> int:
     from ..consistency import check
-    from ..errors import WalleError
+    from ..errors import BadInputError, WalleError
     from ..records import CheckReport, read_transitions
     from ..rulefile import load_rule_files
 
     try:
+        if args.baseline and not args.transitions:
+            raise BadInputError("--baseline needs --transitions: a cover rate is measured on transitions")
         rulesets = load_rule_files(args.rules)
+        base_rulesets = load_rule_files(args.baseline) if args.baseline else []
         transitions = read_transitions(args.transitions) if args.transitions else []
     except WalleError as exc:
         if args.json:
@@ -68,15 +101,20 @@ def run(args: argparse.Namespace) -> int:
         if not exc.diagnostics:
             print(f"walle-asp check: {exc}", file=sys.stderr)
         return exc.exit_code
+    baseline = None
     if transitions:
         report = check(rulesets, transitions, timeout=args.timeout)
+        if base_rulesets:
+            baseline = _compare(check(base_rulesets, transitions, timeout=args.timeout, explain=False), report, transitions, args.baseline)
     else:
         report = CheckReport(ok=True, files=tuple(rs.path for rs in rulesets if rs.path))
     if args.json:
         data = report.model_dump(mode="json")
         if not transitions:
             data["rules"] = [{"id": r.id, "kind": r.kind, "gloss": r.gloss, "path": rs.path} for rs in rulesets for r in rs.rules if r.kind != "aux"]
+        if baseline is not None:
+            data["baseline"] = baseline
         print(json.dumps(data, indent=2))
     else:
-        _print_text(report, rulesets, args.all)
+        _print_text(report, rulesets, args.all, baseline)
     return 0 if report.ok else 1
