@@ -7,7 +7,8 @@ a creature that might have fled, still has the effects of a success):
   rule; seen after only some, it gets a guard when a count of the same item separates exactly the
   transitions that show it (an inventory at its cap gains nothing: ``count(T,wood,N), N < 9``);
 * a fluent the action makes true (``becomes(F)``: F holds after at least 90% of the successes
-  and changed in at least three) or false (``stops(F)``, likewise, and held before at least half
+  and changed in at least three; for what is faced, of the successes that do not end facing a
+  creature, which hides the cell) or false (``stops(F)``, likewise, and held before at least half
   of them, so that what navigation happens to leave behind is not taken for an effect) is a
   chance rule ``may(...)``: a creature stepping in front can always undo it; fluents of the scene graph and of the surroundings (``known``, ``reachable``,
   ``sees``, ``night`` by default) are not effects of the action;
@@ -214,9 +215,11 @@ def _fluent_effects(action, rows, bias: ModeBias, learner) -> list[Candidate]:
     n = len(rows)
     made = Counter(f for b, a in rows for f in a.fluents - b.fluents)
     ended = Counter(f for b, a in rows for f in b.fluents - a.fluents)
+    hidden = {f"facing({m})" for m in bias.movers}
     for f, changed in sorted(made.items()):
         holds_after = sum(1 for _, a in rows if f in a.fluents)
-        if names(f) and changed >= MIN_FLUENT_SUPPORT and holds_after >= 0.9 * n:
+        shown = n - sum(1 for _, a in rows if fluent_name(f) == "facing" and f not in a.fluents and a.fluents & hidden)
+        if names(f) and changed >= MIN_FLUENT_SUPPORT and holds_after >= 0.9 * shown:
             out.append(_candidate(f"r_{_slug(action)}_may_make_{_slug(f)}", action, f"becomes({f})", (), holds_after, learner, "may", holds_after / n))
     for f, changed in sorted(ended.items()):
         gone_after = sum(1 for _, a in rows if f not in a.fluents)

@@ -65,6 +65,10 @@ class ModeBias(BaseModel):
     making_actions: tuple[str, ...] = ("make",)
     """Actions that give the player their argument: no failure body blames the want of the
     argument itself (see failures._without_the_product)."""
+    movers: tuple[str, ...] = ("cow", "zombie", "skeleton", "arrow")
+    """Things that walk or fly in front of the player: a state facing one shows nothing of the
+    material in that cell, so a success that ends facing one is no evidence on what the action
+    leaves in front of the player (see effects._fluent_effects)."""
     max_candidates_per_action: int = 60
     suspect_tools: dict[str, tuple[str, ...]] | None = None
     """Per action kind (``collect``), the tools its requirements are about, as the prior knows them
