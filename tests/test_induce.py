@@ -115,7 +115,6 @@ def test_a_drifting_vital_twice_gained_by_one_action_and_by_nothing_else_gets_a_
     assert "r_collect_lava_may_gains_drink_2" not in explained, "a gain time passing also gives waits for a third sighting"
 
 
-
 def test_a_creature_in_front_hides_what_an_action_left_there():
     water = [T(i, ["facing(water)", "has(sapling,1)"], "collect(water)", True, ["facing(lava)", "has(sapling,1)"]) for i in range(6)]
     water.append(T(9, ["facing(water)", "has(sapling,1)"], "collect(water)", True, ["facing(skeleton)", "has(sapling,1)"]))
@@ -124,6 +123,7 @@ def test_a_creature_in_front_hides_what_an_action_left_there():
     assert "r_collect_water_may_make_facing_lava" not in {c.rule.id for c in effect_candidates(water, ModeBias(movers=()))}
     grass = water[:6] + [T(9, ["facing(water)", "has(sapling,1)"], "collect(water)", True, ["facing(grass)", "has(sapling,1)"])]
     assert "r_collect_water_may_make_facing_lava" not in {c.rule.id for c in effect_candidates(grass)}, "grass in front is seen: lava was not left"
+
 
 GRASS = [
     T(1, ["has(diamond,1)", "has(wood_pickaxe,1)"], "collect(grass)", True, ["has(diamond,1)", "has(wood_pickaxe,1)", "has(sapling,1)"]),

@@ -69,13 +69,11 @@ def _compare(base_report, report, transitions, paths) -> dict:
     from ..align import cover_rate
 
     rate, wrong = cover_rate(base_report, report, transitions)
-    deterministic = {t.id for t in transitions if not t.stochastic}
-    still = len(set(base_report.mispredicted) & deterministic & set(report.mispredicted))
     return {
         "files": [str(p) for p in paths],
         "accuracy_deterministic": base_report.accuracy_deterministic,
         "mispredicted_deterministic": wrong,
-        "covered": wrong - still,
+        "covered": 0 if rate is None else round(rate * wrong),
         "cover_rate": rate,
     }
 
