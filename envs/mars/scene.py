@@ -33,6 +33,12 @@ MOVE_ORDER = ("left", "right", "up", "down")
 UNTESTED_BUMP = 1000
 """The cost, in moves, a cautious plan adds to facing a cell by a bump its material was never
 seen to refuse: more than any walk on the map, so such a bump is the last resort."""
+ENCLOSED_CELLS = 30
+"""Fewer believed-enterable cells than this, none next to ground never seen, shut the player in:
+filling the one way out of such a nook (a table set in the gap between diamonds and water) is a
+trap it cannot leave."""
+OPEN_TRIES = 8
+"""Cells :meth:`Scene.plan_open` puts to the test before it gives up."""
 MEMO_STATES = 4
 """Scene states whose search results are kept (a plan through creatures looks at a second one)."""
 CREATURE_KINDS = ("cow", "zombie", "skeleton", "arrow", "plant", "ripe_plant")
@@ -296,7 +302,7 @@ class Scene:
         """The cheapest believed moves that end facing a cell holding ``target`` (None if none)."""
         return self._memoised(f"plan {target}", lambda: self._plan(target))
 
-    def _plan(self, target: str) -> Plan | None:
+    def _plan(self, target: str, exclude: np.ndarray | None = None) -> Plan | None:
         code = self._code_of(target)
         if code is None:
             return None
@@ -307,6 +313,8 @@ class Scene:
         for name in MOVE_ORDER:
             dx, dy = DIRECTIONS[name]
             faced = _shift(content, -dx, -dy, fill=-1) == code
+            if exclude is not None:
+                faced &= ~_shift(exclude, -dx, -dy)
             cost = facings[name][0]
             options = faced & (cost >= 0)
             if not options.any():
@@ -336,6 +344,42 @@ class Scene:
             positions.append(here)
         positions.append(stand if via_turn else (x, y))
         return Plan(target, moves, goal, tuple(positions))
+
+    def plan_open(self, target: str) -> Plan | None:
+        """:meth:`plan`, ending facing a cell whose filling would not shut the player in (see
+        :meth:`shuts_in`); None when the OPEN_TRIES cheapest cells all would."""
+        exclude = np.zeros(self.area, bool)
+        for _ in range(OPEN_TRIES):
+            plan = self._plan(target, exclude)
+            if plan is None:
+                return None
+            if not self.shuts_in(plan.cell, plan.positions[-1] if plan.positions else self.pos):
+                return plan
+            exclude[plan.cell] = True
+        return None
+
+    def shuts_in(self, cell: tuple[int, int], stand: tuple[int, int] | None = None) -> bool:
+        """Whether filling ``cell`` would leave the player, standing at ``stand`` (here by
+        default), fewer than ENCLOSED_CELLS enterable cells, none next to ground never seen, where
+        it had more."""
+        stand = self.pos if stand is None else stand
+        if not (self.inside(cell) and self.inside(stand)) or cell == stand:
+            return False
+        enter = self.enterable()
+        before = _breadth_first(enter, stand[0], stand[1]) >= 0
+        if not before[cell]:
+            return False
+        filled = enter.copy()
+        filled[cell] = False
+        after = _breadth_first(filled, stand[0], stand[1]) >= 0
+        left = int(after.sum())
+        if left >= ENCLOSED_CELLS or left >= int(before.sum()) - 1:
+            return False
+        for name in MOVE_ORDER:
+            dx, dy = DIRECTIONS[name]
+            if (after & _shift(~self.seen, -dx, -dy)).any():
+                return False
+        return True
 
     def plan_through_creatures(self, target: str) -> Plan | None:
         """:meth:`plan` as if no creature stood anywhere (creatures move, or can be fought aside)."""

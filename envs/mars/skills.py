@@ -47,7 +47,7 @@ from walle_asp.records import Transition
 
 from . import state as state_facts
 from .engine import DIRECTIONS
-from .scene import CREATURE_KINDS, Scene
+from .scene import CREATURE_KINDS, Plan, Scene
 from .world import MATERIALS, MAKEABLE, PLACEABLE
 
 log = logging.getLogger(__name__)
@@ -102,10 +102,15 @@ class _Nav:
 class Skills:
     """Runs high-level actions on ``env`` with map memory ``scene`` and records transitions."""
 
-    def __init__(self, env, scene: Scene | None = None, *, run_seed: int = 0, stop_when_hurt: bool = False):
+    def __init__(self, env, scene: Scene | None = None, *, run_seed: int = 0, stop_when_hurt: bool = False,
+                 keep_ways_open: bool = False):
         """``stop_when_hurt``: navigation gives up when the player loses ``UNDER_ATTACK`` health on
-        the way, so that an agent can fight back (a stochastic go_to failure)."""
+        the way, so that an agent can fight back (a stochastic go_to failure). ``keep_ways_open``:
+        navigation to a material ends facing a cell whose change (stone mined where it leaves
+        diamond, a table set on path) would not shut the player in, when such a cell is in reach
+        (see :meth:`Scene.plan_open`)."""
         self.stop_when_hurt = stop_when_hurt
+        self.keep_ways_open = keep_ways_open
         self.on_enter: Callable[[str | None, int, int], None] | None = None
         """Called after a move that entered a cell: its material, health before and after."""
         self.env = env
@@ -769,9 +774,19 @@ class Skills:
         fight itself (stopping there, the player walked on to its next goal with the zombie at
         its back, and died of it).
         """
-        if state_facts.facing_of(self.env) == target:
+        open_only = self.keep_ways_open and target not in CREATURES and self.scene.plan_open(target) is not None
+        if state_facts.facing_of(self.env) == target and not (open_only and self._front_shuts_in()):
             return _Nav(True, "already facing it", False)
-        plan = self.scene.plan(target)
+
+        def replan() -> Plan | None:
+            nonlocal open_only
+            plan = self.scene.plan_open(target) if open_only else None
+            if plan is None:
+                open_only = False  # no such cell left in reach: any will do
+                plan = self.scene.plan(target)
+            return plan
+
+        plan = replan()
         if plan is None:
             reason = "nothing of that kind is known" if target not in self.scene.known else "not reachable over the map seen so far"
             return _Nav(False, reason, False)
@@ -783,7 +798,7 @@ class Skills:
                 if not (target in CREATURES and self._within(target, FIGHT_RANGE)):
                     return _Nav(False, f"under attack after {used} moves", True)
                 health = self.env.player.health
-            if state_facts.facing_of(self.env) == target:
+            if state_facts.facing_of(self.env) == target and not (open_only and self._front_shuts_in()):
                 return _Nav(True, f"reached in {used} moves", False)
             if self.env.done:
                 return _Nav(False, "the episode ended", True)
@@ -794,7 +809,7 @@ class Skills:
                     self.primitive("noop")  # a creature may stand in the way or on the target: let it move
                     used += 1
                     waits += 1
-                    plan = self.scene.plan(target)
+                    plan = replan()
                     continue
                 blocker = self._blocker(target)
                 if blocker is not None and pushes < MAX_PUSHES:
@@ -802,20 +817,24 @@ class Skills:
                     start = self.env.step_count
                     self._fight(blocker)  # it would not move: fight it aside
                     used += self.env.step_count - start
-                    plan = self.scene.plan(target)
+                    plan = replan()
                     continue
                 if waits < CREATURE_WAITS and self.scene.visible and self.scene.plan_through_creatures(target) is not None:
                     self.primitive("noop")
                     used += 1
                     waits += 1
-                    plan = self.scene.plan(target)
+                    plan = replan()
                     continue
                 return _Nav(False, f"no path left after {used} moves", True)
             info = self.primitive(f"move_{plan.moves[0]}")
             used += 1
             if info["outcome"].kind == "asleep":
                 return _Nav(False, "I am sleeping", used > 1)
-            plan = self.scene.plan(target)
+            plan = replan()
+
+    def _front_shuts_in(self) -> bool:
+        scene = self.scene
+        return scene.shuts_in((scene.pos[0] + scene.facing[0], scene.pos[1] + scene.facing[1]))
 
     def _blocker(self, target: str) -> str | None:
         """The direction of a creature next to the player that alone stands in the way to

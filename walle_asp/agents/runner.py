@@ -53,6 +53,8 @@ log = logging.getLogger(__name__)
 
 AGENT_KINDS = ("prior", "walle", "oracle")
 FRONTIER_STEPS = 8
+OPEN_MOVES = 12
+"""The longest walk a place takes to leave the player a way out (see AgentRun._keep_a_way_out)."""
 BLOCK_STEPS = 40
 SAFE_HEALTH = 5
 """Experiments (actions tried only to learn what they do) wait until health is at least this."""
@@ -176,7 +178,7 @@ class AgentRun:
         self.seed = seed
         self.env = MarsEnv(self.world)
         self.scene = Scene(self.env.engine.area, beliefs=Beliefs(cautious=True), learn_materials=True)
-        self.skills = Skills(self.env, self.scene, run_seed=seed, stop_when_hurt=True)
+        self.skills = Skills(self.env, self.scene, run_seed=seed, stop_when_hurt=True, keep_ways_open=True)
         self.safe_ground: set[str] = set()
         self.entries: dict[str, list[int]] = {}
         """Per ground material: steps onto it, and of those the ones that cost health."""
@@ -379,6 +381,11 @@ class AgentRun:
                     self._explore(rng, decision.seek)
                     facts = self.skills.state()
                     continue
+            if action.startswith("place("):
+                self._keep_a_way_out()
+                if self.env.done or self.env.step_count >= self.steps:
+                    break
+                now = self.env.step_count
             try:
                 result = self.skills.run(action, max_steps=self.steps - now)
             except EnvError:
@@ -740,12 +747,33 @@ class AgentRun:
             most, _ = self.seen_near[material].most_common(1)[0]
             self.found_near[material] = most
 
+    def _keep_a_way_out(self) -> None:
+        """Before a place: when filling the cell in front would shut the player in (a table set
+        in the one gap of a nook walled by diamonds and water), first walk to face another cell of
+        that ground that leaves a way out, if one is at most OPEN_MOVES moves off (unrecorded
+        moves, as exploring's)."""
+        scene = self.scene
+        front = (scene.pos[0] + scene.facing[0], scene.pos[1] + scene.facing[1])
+        if not scene.shuts_in(front):
+            return
+        plan = scene.plan_open(self.env.engine.world[front][0])
+        if plan is None or len(plan.moves) > OPEN_MOVES:
+            return
+        log.info("%s: %s walks %d moves not to shut itself in", self.world_name, self.spec.label, len(plan.moves))
+        for direction, where in zip(plan.moves, plan.positions):
+            if self.env.done or self.env.step_count >= self.steps:
+                return
+            self.skills.primitive(f"move_{direction}")
+            if scene.pos != where:
+                return
+
     def _explore(self, rng: random.Random, seek: str | None = None) -> None:
         """Walk toward the edge of the map seen so far (unrecorded moves); when looking for a
         material, toward the edge nearest to what it is believed to be found next to. Standing on
         ground it keeps off, the walk leaves it by the shortest way first."""
         frontier = self.scene.frontier()
         moves: Sequence[str] = self._escape()
+        escaping = bool(moves)
         if not moves and frontier:
             near = self.found_near.get(seek) if seek else None
             candidates = frontier[:3]
@@ -766,6 +794,8 @@ class AgentRun:
         for direction in list(moves)[:FRONTIER_STEPS]:
             if self.env.done or self.env.step_count >= self.steps:
                 break
+            if not escaping and direction not in self._open_ways():
+                break  # ground kept off ahead (learnt on the way, or a random walk's next step)
             start = self.scene.pos
             self.skills.primitive(f"move_{direction}")
             if self.scene.pos == start:
