@@ -215,6 +215,14 @@ def test_a_certain_cost_entails_the_requirement_no_failure_showed():
     assert "r_place_furnace_lacks_iron_4" not in kept
 
 
+def test_one_placing_of_a_station_is_enough_to_entail_its_cost():
+    once = Transition(id="t1", before=["has(iron,4)", "facing(grass)"], action="place(furnace)", success=True, after=["near(furnace)"])
+    rules = {r.id: r for r in align([[once]], NO_PRIOR, AlignConfig()).ruleset.rules}
+    assert rules["r_place_furnace_loses_iron_4"].kind == "effect"
+    assert rules["r_place_furnace_lacks_iron_4"].kind == "fail", sorted(rules)
+    short = Transition(id="t9", before=["has(iron,3)", "facing(grass)"], action="place(furnace)", success=False, after=["has(iron,3)"])
+    assert check([align([[once]], NO_PRIOR, AlignConfig()).ruleset], [short], explain=False).accuracy == 1.0
+
 def test_the_aligner_refuses_a_transition_id_it_was_given_before():
     from walle_asp.errors import RecordError
 

@@ -115,6 +115,18 @@ def test_a_drifting_vital_twice_gained_by_one_action_and_by_nothing_else_gets_a_
     assert "r_collect_lava_may_gains_drink_2" not in explained, "a gain time passing also gives waits for a third sighting"
 
 
+def test_the_one_success_of_a_place_or_make_shows_its_cost():
+    walks = [T(i, ["has(food,5)"], "go_to(tree)", True, ["has(food,4)"]) for i in range(3)]
+    furnace = [T(5, ["has(iron,4)", "has(food,4)", "has(wood,1)"], "place(furnace)", True, ["has(food,3)", "has(wood,1)"])]
+    rules = {c.rule.id: c.rule for c in effect_candidates(walks + furnace)}
+    cost = rules["r_place_furnace_loses_iron_4"]
+    assert cost.kind == "effect" and cost.clause == "effect(r_place_furnace_loses_iron_4,T,lost(iron,4)) :- occurs(T,place(furnace)), not failed(T)."
+    assert not [r for r in rules if "food" in r], "hunger meanwhile is no cost"
+    mined = [T(6, ["has(wood,2)"], "collect(stone)", True, ["has(wood,1)", "has(stone,1)"])]
+    assert not effect_candidates(walks + mined), "a collect seen once shows nothing certain"
+    assert not effect_candidates(walks + furnace, ModeBias(station_actions=(), making_actions=()))
+
+
 def test_a_creature_in_front_hides_what_an_action_left_there():
     water = [T(i, ["facing(water)", "has(sapling,1)"], "collect(water)", True, ["facing(lava)", "has(sapling,1)"]) for i in range(6)]
     water.append(T(9, ["facing(water)", "has(sapling,1)"], "collect(water)", True, ["facing(skeleton)", "has(sapling,1)"]))

@@ -86,6 +86,7 @@ def effect_candidates(transitions: Sequence[Transition], bias: ModeBias = ModeBi
     for action in sorted(rows_by_action):
         rows = rows_by_action[action]
         if len(rows) < MIN_OBSERVED:
+            out.extend(_lone_costs(action, rows, drifting, bias, learner))
             continue
         chance_only = drifting | _items_changed(rows) if action.split("(", 1)[0] in bias.chance_actions else drifting
         capped, filled = _capped_gains(action, rows, chance_only, bias.inventory_cap, learner)
@@ -93,6 +94,20 @@ def effect_candidates(transitions: Sequence[Transition], bias: ModeBias = ModeBi
         out.extend(_inventory_effects(action, rows, chance_only, background, total, passive_rate, learner, bias.inventory_cap, filled))
         out.extend(_capped_losses(action, rows, drifting, learner))
         out.extend(_fluent_effects(action, rows, bias, learner))
+    return out
+
+
+def _lone_costs(action, rows, drifting, bias: ModeBias, learner) -> list[Candidate]:
+    """What the one success of a place or a make used up (a furnace placed once, with its four
+    iron gone): a cost, certain, as a recipe's is; one success is all a dear recipe may show in
+    five episodes, and without its cost the requirement it entails is never claimed."""
+    if len(rows) != 1 or action.split("(", 1)[0] not in bias.station_actions + bias.making_actions:
+        return []
+    before, after = rows[0]
+    out = []
+    for effect in sorted(inventory_changes(before, after)):
+        if effect.startswith("lost(") and _item(effect) not in drifting:
+            out.append(_candidate(f"r_{_slug(action)}_{_effect_slug(effect)}", action, effect, (), 1, learner, "effect", size=0))
     return out
 
 
