@@ -108,3 +108,19 @@ def test_a_random_walk_stops_before_ground_kept_off():
     run._explore(random.Random(0))
     assert not env.done, "the second step of the walk would have entered lava"
     assert tuple(int(v) for v in env.player.pos) == (start[0] - 1, start[1])
+
+
+def test_hemmed_in_by_ground_kept_off_a_walk_still_takes_its_steps():
+    run = _agent_in_nook()
+    env = run.env
+    stage(env, ground="sand", radius=5, facing=(-1, 0))
+    put(env, (0, 0), "grass")
+    run.scene.beliefs.avoid.add("sand")
+    run.scene.beliefs.walkable.discard("sand")
+    run.scene.reset()
+    run.scene.observe(env)
+    assert run._open_ways() == [] and not run.scene.frontier()
+    before = env.step_count
+    run._explore(random.Random(0))
+    assert env.step_count > before, "an exploring walk that takes no step loops the agent forever"
+    assert env.engine.world[run.scene.pos][0] == "sand"

@@ -770,10 +770,11 @@ class AgentRun:
     def _explore(self, rng: random.Random, seek: str | None = None) -> None:
         """Walk toward the edge of the map seen so far (unrecorded moves); when looking for a
         material, toward the edge nearest to what it is believed to be found next to. Standing on
-        ground it keeps off, the walk leaves it by the shortest way first."""
+        ground it keeps off, the walk leaves it by the shortest way first; hemmed in by such
+        ground, it walks on it. Every call takes at least one step (a wait if no move is left)."""
         frontier = self.scene.frontier()
         moves: Sequence[str] = self._escape()
-        escaping = bool(moves)
+        heeding = not moves
         if not moves and frontier:
             near = self.found_near.get(seek) if seek else None
             candidates = frontier[:3]
@@ -790,16 +791,21 @@ class AgentRun:
             cell = rng.choice(candidates)
             moves = self.scene.path_to(cell) or ()
         if not moves:
-            moves = [rng.choice(self._open_ways() or ["left", "right", "up", "down"])] * 3
+            ways = self._open_ways()
+            moves = [rng.choice(ways or ["left", "right", "up", "down"])] * 3
+            heeding = bool(ways)
+        first = self.env.step_count
         for direction in list(moves)[:FRONTIER_STEPS]:
             if self.env.done or self.env.step_count >= self.steps:
-                break
-            if not escaping and direction not in self._open_ways():
+                return
+            if heeding and direction not in self._open_ways():
                 break  # ground kept off ahead (learnt on the way, or a random walk's next step)
             start = self.scene.pos
             self.skills.primitive(f"move_{direction}")
             if self.scene.pos == start:
                 break
+        if self.env.step_count == first and not self.env.done:
+            self.skills.primitive("noop")
 
 
 STOCK_CAP = INVENTORY_CAP
