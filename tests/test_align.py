@@ -6,6 +6,7 @@ import pytest
 
 from walle_asp.align import AlignConfig, Aligner, align, cover_rate
 from walle_asp.consistency import check
+from walle_asp.induce.literals import ModeBias
 from walle_asp.records import RuleSet, Transition
 from walle_asp.rulefile import gate_text
 
@@ -299,3 +300,25 @@ fails(r_place_stone_lacks_stone_1,T) :- occurs(T,place(stone)), count(T,stone,N)
     assert kept == {"r_place_table_lacks_iron_8", "r_place_stone_lacks_stone_1"}, "the heavier goes first: the stone rule explains t3 too"
     alone = [r for r in rules if r.id != "r_place_stone_lacks_stone_1"]
     assert {r.id for r in _without_redundant(alone, selected[:1], seen, sizes)} == {r.id for r in alone}, "t3 is its own"
+
+
+IRON_PRIOR = gate_text("""
+% r_cs_pickaxe_furnace: an iron pickaxe needs a furnace nearby (wrong in this world)
+fails(r_cs_pickaxe_furnace,T) :- occurs(T,make(iron_pickaxe)), not holds(T,near(furnace)).
+% r_cs_sword_furnace: so does an iron sword (wrong too, and never seen)
+fails(r_cs_sword_furnace,T) :- occurs(T,make(iron_sword)), not holds(T,near(furnace)).
+% r_cs_sword_iron: an iron sword needs iron (right)
+fails(r_cs_sword_iron,T) :- occurs(T,make(iron_sword)), count(T,iron,N), N < 1.
+""", "iron.lp")
+
+
+def test_a_station_one_make_was_seen_to_go_without_is_dropped_for_the_makes_alike():
+    made = [Transition(id=f"p{i}", before=["has(iron,1)", "near(table)"], action="make(iron_pickaxe)", success=True, after=["has(iron_pickaxe,1)"]) for i in range(2)]
+    poor = Transition(id="s1", before=["near(table)"], action="make(iron_sword)", success=False, after=["near(table)"])
+    kept = {r.id for r in align([made + [poor]], IRON_PRIOR, AlignConfig()).ruleset.rules}
+    assert "r_cs_pickaxe_furnace" not in kept and "r_cs_sword_iron" in kept
+    assert "r_cs_sword_furnace" not in kept, "the sword's one failure lacked iron too: nothing holds the furnace"
+    held = Transition(id="s2", before=["has(iron,1)", "near(table)"], action="make(iron_sword)", success=False, after=["near(table)"])
+    assert "r_cs_sword_furnace" in {r.id for r in align([made + [poor, held]], IRON_PRIOR, AlignConfig()).ruleset.rules}
+    apart = AlignConfig(bias=ModeBias(alike_makes=()))
+    assert "r_cs_sword_furnace" in {r.id for r in align([made + [poor]], IRON_PRIOR, apart).ruleset.rules}

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field, replace
 
 from pydantic import BaseModel, ConfigDict
 
-from .consistency import FireCache, check, fire_table
+from .consistency import FireCache, FireTable, check, fire_table
 from .errors import RecordError, RuleFileError
 from .induce.effects import effect_candidates
 from .induce.failures import Candidate as Proposal
@@ -117,6 +117,29 @@ def _surviving(prior: RuleSet, report: CheckReport) -> list[Rule]:
     return [r for r in prior.rules if r.id not in bad]
 
 
+def _unheld_alike(prior: RuleSet, survivors: Sequence[Rule], report: CheckReport, base: FireTable, bias: ModeBias) -> set[str]:
+    """Ids of the prior's station requirements of a make that no failure holds (every failure it
+    fires on another survivor explains too) once a make alike (``bias.alike_makes``) was seen to go
+    without that station: the iron pickaxe made away from a furnace, the iron sword never tried
+    with all it takes, is believed not to need one either."""
+    group = {item: i for i, makes in enumerate(bias.alike_makes) for item in makes}
+    bad = {r.id for r in report.rules if r.contradicts or r.refuted}
+    refuted = set()
+    for rule in prior.rules:
+        match = _NEAR.match(rule.clause)
+        if match and rule.id in bad and match["item"] in group:
+            refuted.add((group[match["item"]], match["station"]))
+    out = set()
+    for rule in survivors:
+        match = _NEAR.match(rule.clause)
+        if match is None or (group.get(match["item"]), match["station"]) not in refuted:
+            continue
+        others = set().union(*(fires for rid, fires in base.fires.items() if rid != rule.id))
+        if base.fires.get(rule.id, frozenset()) <= others:
+            out.add(rule.id)
+    return out
+
+
 def _revisions(prior: RuleSet, survivors: Sequence[Rule], buffer: Sequence[Transition]) -> list[Rule]:
     """Refuted failure rules of the prior that read what the player faces or stands on through a
     variable (``holds(T,facing(M))``), each specialised to exclude the values its contradicting
@@ -204,6 +227,7 @@ _USES = re.compile(r"^effect\(r_[a-z0-9_]+,T,lost\((?P<item>[a-z0-9_]+),(?P<k>[0
 _NEEDS = re.compile(r"^fails\(r_[a-z0-9_]+,T\) :- occurs\(T,(?P<action>[a-z_]+\([a-z0-9_]+\))\), count\(T,(?P<item>[a-z0-9_]+),N\), N < (?P<k>[0-9]+)\.$")
 
 
+_NEAR = re.compile(r"^fails\(r_[a-z0-9_]+,T\) :- occurs\(T,make\((?P<item>[a-z0-9_]+)\)\), not holds\(T,near\((?P<station>[a-z0-9_]+)\)\)\.$")
 _EFFECT_KEY = re.compile(r"^(?:effect|may)\(r_[a-z0-9_]+,T,(?P<effect>.+)\) :- occurs\(T,(?P<action>[^)]*\)?)\)")
 
 
@@ -341,6 +365,11 @@ class Aligner:
         survivors += _chance_revisions(self.prior, survivors, prior_report)
         survivor_set = RuleSet(header=self.header, rules=tuple(survivors))
         base = fire_table(survivor_set, buffer)
+        unheld = _unheld_alike(self.prior, survivors, prior_report, base, cfg.bias)
+        if unheld:
+            survivors = [r for r in survivors if r.id not in unheld]
+            survivor_set = RuleSet(header=self.header, rules=tuple(survivors))
+            base = fire_table(survivor_set, buffer)
 
         # 4. failures the survivors do not predict
         failed = frozenset(t.id for t in buffer if not t.success)

@@ -69,6 +69,10 @@ class ModeBias(BaseModel):
     """Things that walk or fly in front of the player: a state facing one shows nothing of the
     material in that cell, so a success that ends facing one is no evidence on what the action
     leaves in front of the player (see effects._fluent_effects)."""
+    alike_makes: tuple[tuple[str, ...], ...] = (("wood_pickaxe", "wood_sword"), ("stone_pickaxe", "stone_sword"), ("iron_pickaxe", "iron_sword"))
+    """Makes that need the same stations (a tier's pickaxe and sword: so in Crafter, in Mars's worlds
+    and in ours): the prior's "needs station S" for one is dropped once another of its group was
+    made away from S, unless a failure only it explains holds it (see align._unheld_alike)."""
     max_candidates_per_action: int = 60
     suspect_tools: dict[str, tuple[str, ...]] | None = None
     """Per action kind (``collect``), the tools its requirements are about, as the prior knows them
