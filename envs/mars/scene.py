@@ -366,7 +366,7 @@ class Scene:
         if not (self.inside(cell) and self.inside(stand)) or cell == stand:
             return False
         enter = self.enterable()
-        before = _breadth_first(enter, stand[0], stand[1]) >= 0
+        before = (self.distances() if stand == self.pos else _breadth_first(enter, stand[0], stand[1])) >= 0
         if not before[cell]:
             return False
         filled = enter.copy()
@@ -380,6 +380,10 @@ class Scene:
             if (after & _shift(~self.seen, -dx, -dy)).any():
                 return False
         return True
+
+    def front(self) -> tuple[int, int]:
+        """The cell the player faces."""
+        return (self.pos[0] + self.facing[0], self.pos[1] + self.facing[1])
 
     def plan_through_creatures(self, target: str) -> Plan | None:
         """:meth:`plan` as if no creature stood anywhere (creatures move, or can be fought aside)."""

@@ -774,8 +774,9 @@ class Skills:
         fight itself (stopping there, the player walked on to its next goal with the zombie at
         its back, and died of it).
         """
-        open_only = self.keep_ways_open and target not in CREATURES and self.scene.plan_open(target) is not None
-        if state_facts.facing_of(self.env) == target and not (open_only and self._front_shuts_in()):
+        plan = self.scene.plan_open(target) if self.keep_ways_open and target not in CREATURES else None
+        open_only = plan is not None
+        if state_facts.facing_of(self.env) == target and not (open_only and self.scene.shuts_in(self.scene.front())):
             return _Nav(True, "already facing it", False)
 
         def replan() -> Plan | None:
@@ -786,7 +787,7 @@ class Skills:
                 plan = self.scene.plan(target)
             return plan
 
-        plan = replan()
+        plan = plan or replan()
         if plan is None:
             reason = "nothing of that kind is known" if target not in self.scene.known else "not reachable over the map seen so far"
             return _Nav(False, reason, False)
@@ -798,7 +799,7 @@ class Skills:
                 if not (target in CREATURES and self._within(target, FIGHT_RANGE)):
                     return _Nav(False, f"under attack after {used} moves", True)
                 health = self.env.player.health
-            if state_facts.facing_of(self.env) == target and not (open_only and self._front_shuts_in()):
+            if state_facts.facing_of(self.env) == target and not (open_only and self.scene.shuts_in(self.scene.front())):
                 return _Nav(True, f"reached in {used} moves", False)
             if self.env.done:
                 return _Nav(False, "the episode ended", True)
@@ -831,10 +832,6 @@ class Skills:
             if info["outcome"].kind == "asleep":
                 return _Nav(False, "I am sleeping", used > 1)
             plan = replan()
-
-    def _front_shuts_in(self) -> bool:
-        scene = self.scene
-        return scene.shuts_in((scene.pos[0] + scene.facing[0], scene.pos[1] + scene.facing[1]))
 
     def _blocker(self, target: str) -> str | None:
         """The direction of a creature next to the player that alone stands in the way to

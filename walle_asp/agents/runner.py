@@ -753,7 +753,7 @@ class AgentRun:
         that ground that leaves a way out, if one is at most OPEN_MOVES moves off (unrecorded
         moves, as exploring's)."""
         scene = self.scene
-        front = (scene.pos[0] + scene.facing[0], scene.pos[1] + scene.facing[1])
+        front = scene.front()
         if not scene.shuts_in(front):
             return
         plan = scene.plan_open(self.env.engine.world[front][0])
