@@ -274,6 +274,16 @@ def test_the_aligner_suspects_the_tools_the_prior_names_for_each_kind_of_action(
     assert Aligner(default_prior(), none).config.bias.suspect_tools == {}, "{} names no tools: every missing one is suspected"
 
 
+def test_the_aligner_knows_the_stations_the_prior_names():
+    from walle_asp.align import named_stations
+    from walle_asp.learning import default_prior
+
+    assert named_stations(default_prior()) == ("furnace", "table")
+    assert Aligner(default_prior()).config.bias.known_stations == ("furnace", "table")
+    none = AlignConfig(bias=AlignConfig().bias.model_copy(update={"known_stations": ()}))
+    assert Aligner(default_prior(), none).config.bias.known_stations == ()
+
+
 def test_a_selected_rule_that_explains_nothing_the_others_do_not_is_dropped():
     # w805: "placing X fails where an X is on the map" was chosen for failures that the table's
     # entailed need (it uses eight iron) explains as well once it joins; fresh data refuted it

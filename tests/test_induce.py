@@ -559,3 +559,14 @@ def test_a_make_is_never_said_to_need_what_it_makes():
     assert "r_make_stone_sword_no_near_furnace" in ids(cands)
     # the mode bias declares which actions give their argument
     assert "r_make_x_lacks_x_1_lacks_wood_pickaxe_1" in ids(failure_candidates(swords + other, ModeBias(making_actions=())))
+
+
+def test_a_make_failing_where_a_known_station_was_never_put_down_blames_the_station():
+    rows = [T(1, ["has(wood,3)", "facing(grass)"], "place(table)", True, ["has(wood,1)", "near(table)", "facing(table)"])]
+    rows.append(T(2, ["has(wood,2)", "has(stone,1)", "near(table)"], "make(stone_pickaxe)", True, ["has(wood,1)", "has(stone_pickaxe,1)", "near(table)"]))
+    rows += [T(10 + i, ["has(wood,2)", f"has(iron,{i + 1})", "near(table)"], "make(wood_pickaxe)", False, ["has(wood,2)", f"has(iron,{i + 1})", "near(table)"]) for i in range(3)]
+    known = sorted(failure_candidates(rows, ModeBias(known_stations=("furnace", "table")), actions=["make(wood_pickaxe)"]), key=lambda c: c.size)
+    assert known[0].rule.id == "r_make_wood_pickaxe_no_near_furnace", [c.rule.id for c in known[:3]]
+    assert known[0].rule.clause == "fails(r_make_wood_pickaxe_no_near_furnace,T) :- occurs(T,make(wood_pickaxe)), not holds(T,near(furnace))."
+    unknown = {c.rule.id for c in failure_candidates(rows, ModeBias(known_stations=()), actions=["make(wood_pickaxe)"])}
+    assert "r_make_wood_pickaxe_no_near_furnace" not in unknown, "a furnace never seen is no literal"

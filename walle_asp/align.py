@@ -243,6 +243,13 @@ def named_requirements(prior: RuleSet) -> dict[str, tuple[str, ...]]:
     return {kind: tuple(sorted(items)) for kind, items in sorted(named.items())}
 
 
+def named_stations(prior: RuleSet) -> tuple[str, ...]:
+    """The stations the prior's rules say a make needs nearby ("making an iron pickaxe needs a
+    furnace nearby"): what the inducer counts as put down by the player before it was seen to be
+    (see ``ModeBias.known_stations``)."""
+    return tuple(sorted({m["station"] for rule in prior.rules if rule.kind == "fail" and (m := _NEAR.match(rule.clause))}))
+
+
 def _entailed_needs(rules: Sequence[Rule]) -> list[tuple[Rule, str]]:
     """What a certain cost entails: an action that always uses K of an item fails with fewer (a
     furnace of four iron is not placed with three), where no rule already says so. Each requirement
@@ -318,6 +325,8 @@ class Aligner:
         self.config = config or AlignConfig()
         if self.config.bias.suspect_tools is None:
             self.config = replace(self.config, bias=self.config.bias.model_copy(update={"suspect_tools": named_requirements(prior)}))
+        if self.config.bias.known_stations is None:
+            self.config = replace(self.config, bias=self.config.bias.model_copy(update={"known_stations": named_stations(prior)}))
         self.header = header or RuleFileHeader(learner="walle-asp symbolic")
         self.buffer: list[Transition] = []
         self.model = RuleSet(header=self.header, rules=prior.rules)

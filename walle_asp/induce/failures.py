@@ -140,7 +140,8 @@ class ItemRoles:
     drifting: frozenset[str] = frozenset()
     """Items that drift on their own, such as vitals (see drifting_items)."""
     placed: frozenset[str] = frozenset()
-    """What the player was seen to put down (the argument of a successful ``station_actions`` action)."""
+    """What the player was seen to put down (the argument of a successful ``station_actions`` action),
+    and the stations the bias knows it puts down (``ModeBias.known_stations``)."""
     facing_actions: frozenset[str] | None = None
     """Names of the actions some success of which changed what the player faces (a collect, a
     place): what is faced matters to them; None when not known."""
@@ -151,6 +152,7 @@ class ItemRoles:
 def item_roles(transitions: Sequence[Transition], bias: ModeBias, drifting: set[str] = frozenset()) -> ItemRoles:
     spent, made = set(), set()
     placed = {t.action[len(t.action_name) + 1 : -1] for t in transitions if t.success and t.action_name in bias.station_actions and "(" in t.action}
+    placed |= set(bias.known_stations or ())
     facing_actions = {
         t.action_name for t in transitions
         if t.success and t.after and t.action_name not in bias.passive_actions and _faced(t.before) != _faced(t.after)

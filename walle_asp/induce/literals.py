@@ -74,6 +74,12 @@ class ModeBias(BaseModel):
     and in ours): the prior's "needs station S" for one is dropped once another of its group was
     made away from S, unless a failure only it explains holds it (see align._unheld_alike)."""
     max_candidates_per_action: int = 60
+    known_stations: tuple[str, ...] | None = None
+    """Stations known to be put down by the player before any was seen to be (the furnace of the
+    prior's "an iron pickaxe needs a furnace nearby"): missing nearby, they are as likely a cause
+    as a station seen placed (where a furnace costs four iron and was never placed, "a wood pickaxe
+    fails with no furnace near", not "fails holding an iron"; see failures.item_roles). None (not
+    given): the aligner fills it from the prior's station requirements; ``()`` names none."""
     suspect_tools: dict[str, tuple[str, ...]] | None = None
     """Per action kind (``collect``), the tools its requirements are about, as the prior knows them
     (mining needs pickaxes): of the tools missing at every failure of an action of that kind never
@@ -195,6 +201,7 @@ def candidate_literals(views: Sequence[StateView], failures: Iterable[int], bias
     drifting = set(drifting)
     out: set[Literal] = set()
     fluents_seen = set().union(*(v.fluents for v in views)) if views else set()
+    fluents_seen |= {f"near({station})" for station in bias.known_stations or ()}  # missing even where never seen
     cap = {item: max((v.counts.get(item, 0) for v in views), default=0) for item in drifting}
     for i in failures:
         v = views[i]
