@@ -7,7 +7,7 @@ import random
 from collections import Counter
 
 from walle_asp.agents.planner import Planner
-from walle_asp.agents.runner import AgentRun, AgentSpec
+from walle_asp.agents.runner import AgentRun, AgentSpec, _parched_overrides
 
 BY_WATER = ["has(food,9)", "has(energy,9)", "has(health,3)", "reachable(water)", "reachable(sand)", "near(water)"]
 
@@ -57,3 +57,12 @@ def test_a_parched_player_does_not_wait_for_a_failed_source_s_whole_stock():
     run, planner, facts = _failed_without_a_sapling()
     assert run._achievement_retry(facts, planner) is None, "not parched, it waits"
     assert run._achievement_retry(facts, planner, ["drink"]) == "collect(water)"
+
+
+def test_a_parched_trial_waits_out_the_night_in_the_shelter():
+    assert _parched_overrides("do(make(wood_pickaxe))", ["drink"])
+    assert _parched_overrides("survive: food", ["drink"]), "another vital's top-up gives way"
+    assert not _parched_overrides("survive: drink", ["drink"]), "already after the vital"
+    assert not _parched_overrides("survive: defend", ["drink"])
+    assert not _parched_overrides("survive: the night", ["drink"]), "the shelter comes first"
+    assert not _parched_overrides("do(make(wood_pickaxe))", [])
