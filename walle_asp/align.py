@@ -323,10 +323,10 @@ class Aligner:
     def __init__(self, prior: RuleSet, config: AlignConfig | None = None, header: RuleFileHeader | None = None):
         self.prior = prior
         self.config = config or AlignConfig()
-        if self.config.bias.suspect_tools is None:
-            self.config = replace(self.config, bias=self.config.bias.model_copy(update={"suspect_tools": named_requirements(prior)}))
-        if self.config.bias.known_stations is None:
-            self.config = replace(self.config, bias=self.config.bias.model_copy(update={"known_stations": named_stations(prior)}))
+        bias = self.config.bias
+        from_prior = {name: derive(prior) for name, derive in (("suspect_tools", named_requirements), ("known_stations", named_stations)) if getattr(bias, name) is None}
+        if from_prior:
+            self.config = replace(self.config, bias=bias.model_copy(update=from_prior))
         self.header = header or RuleFileHeader(learner="walle-asp symbolic")
         self.buffer: list[Transition] = []
         self.model = RuleSet(header=self.header, rules=prior.rules)

@@ -817,14 +817,6 @@ STOCK_ROUNDS = STOCK_CAP
 many of every item as any failure did (see AgentRun._stock_targets), so that an item held once at
 a failure reaches the cap in four rounds; rounds spent before any of it was held count too (with
 three rounds, spent before any coal was held, a table of four coal was never found)."""
-def _parched_overrides(goal: str, parched: Sequence[str]) -> bool:
-    """Whether a ``parched`` player's trial replaces the planner's ``goal``: not when the goal
-    already tops up a parched vital, nor a defence, nor the night's shelter (thirst costs a health
-    point in some thirty steps asleep; a night of zombies in the open, far more: trials at night
-    left a player dead by the middle of it)."""
-    return bool(parched) and goal not in {f"survive: {v}" for v in parched} and not goal.startswith(("survive: defend", "survive: the night"))
-
-
 NOT_COLLECTED = ("cow", "zombie", "skeleton", "arrow", "plant", "ripe_plant")
 """What is in reach but is no material to collect."""
 COUNTED_ON = {"sleep": {"energy"}, "shelter": {"energy"}}
@@ -847,6 +839,14 @@ def _in_reach(facts: Sequence[str]) -> set[str]:
 def _produces_any(planner: Planner, action: str, items: Sequence[str]) -> bool:
     """The planner believes ``action`` gives one of ``items``."""
     return any(action in planner.book.produces.get(item, {}) for item in items)
+
+
+def _parched_overrides(goal: str, parched: Sequence[str]) -> bool:
+    """Whether a ``parched`` player's trial replaces the planner's ``goal``: not when the goal
+    already tops up a parched vital, nor a defence, nor the night's shelter (thirst costs a health
+    point in some thirty steps asleep; a night of zombies in the open, far more: trials at night
+    left a player dead by the middle of it)."""
+    return bool(parched) and goal not in {f"survive: {v}" for v in parched} and not goal.startswith(("survive: defend", "survive: the night"))
 
 
 def _holdings(facts: Sequence[str]) -> Counter:
