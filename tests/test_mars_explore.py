@@ -336,6 +336,42 @@ def test_the_explorer_tunnels_through_stone_to_a_material_seen_out_of_reach_and_
     assert explorer._dig() is None, "its collect has been tried"
 
 
+def test_an_item_seen_only_behind_stone_is_mined_to_not_searched_for(monkeypatch):
+    ex = importlib.import_module("walle_asp.envs.mars.explore")
+
+    explorer, _ = _behind_stone("coal")
+    assert "coal" in explorer.scene.known and "coal" not in explorer._reachable()
+    explorer.env.player.inventory["wood_pickaxe"] = 1
+    px, py = explorer.scene.pos
+    dig = ex.Dig("coal", ((px + 1, py), (px + 2, py), (px + 3, py)))
+    assert explorer._acquire("coal", 2, depth=0) == dig, "a search of the map's edge walks away from it"
+
+    explorer.beliefs.walkable.add("stone")
+    assert explorer._mine_to("coal") is None, "where stone is walked on, a tunnel is no way in"
+    explorer.beliefs.walkable.discard("stone")
+
+    stray = ex.Dig("coal", ((px + 5, py + 5),))  # not a step from here: nothing is mined
+    monkeypatch.setattr(explorer, "_choose", lambda: stray)
+    explorer._act()
+    assert explorer.transitions == []
+    assert explorer._acquire("coal", 2, depth=0) == ex.Seek("coal"), "a tunnel that recorded nothing is not dug again at once"
+    explorer.used += ex.COOLDOWN + 1
+    assert explorer._acquire("coal", 2, depth=0) == dig
+
+
+def test_a_harmless_creature_in_the_only_way_out_is_fought_not_waited_on():
+    from test_mars_support import put, spawn
+
+    explorer = _staged_explorer("survival_task", ground="grass", radius=6, vitals=9)
+    for offset in ((1, 0), (0, 1), (0, -1)):
+        put(explorer.env, offset, "stone")
+    spawn(explorer.env, "skeleton", (-1, 0))  # survival_task's skeletons walk up and never shoot
+    explorer.scene.observe(explorer.env)
+    assert explorer.scene.frontier() == [] and explorer._blocker() == "skeleton"
+    explorer._explore_frontier("coal")
+    assert [t.action for t in explorer.transitions] == ["attack(skeleton)"]
+
+
 def test_a_hungry_explorer_walks_toward_a_cow_too_far_to_chase(monkeypatch):
     from test_mars_support import spawn
 

@@ -18,7 +18,8 @@ Each episode interleaves six kinds of choice, all drawn from a seeded generator:
   to succeed, every choice not spent on survival pursues one, and one within CLOSE steps comes
   before topping up a vital that is not pressing;
 * **tunnels**: a few per episode, mining through stone to a material seen but out of reach whose
-  collect or drink no episode has tried (lava and diamonds lie inside mountains), then trying it.
+  collect or drink no episode has tried (lava and diamonds lie inside mountains), then trying it;
+  and whenever a goal needs a material seen only behind stone (the eight coal of a furnace).
 
 The policy is the recorder, not a learner: it reads the world's rules to steer (what gives an
 item, which materials kill or hurt when walked on, which it then avoids); the records hold only
@@ -225,6 +226,7 @@ class Explorer:
         self.shelter_failed_at = -1
         self.campaign_first: str | None = None
         self.cooling: dict[str, int] = {}
+        self.dig_cooling: dict[str, int] = {}
         self.goal: tuple | None = None
         self.goal_age = 0
         self.anchor_failures: dict[str, int] = {}
@@ -251,7 +253,10 @@ class Explorer:
         elif isinstance(action, Seek):
             self._explore_frontier(action.material)
         elif isinstance(action, Dig):
+            recorded = len(self.transitions)
             self._tunnel(action)
+            if len(self.transitions) == recorded:  # the way was not as mapped: not again for a while
+                self.dig_cooling[action.material] = self.used + COOLDOWN
         elif action == EXPLORE:
             self._explore_frontier()
         elif action == EVADE:
@@ -453,7 +458,11 @@ class Explorer:
         edge = self.scene.frontier()
         frontier = edge[:FRONTIER_POOL]
         if not frontier:
-            self._wander()
+            blocker = self._blocker()
+            if blocker is not None and self._affordable(f"attack({blocker})"):
+                self._run(f"attack({blocker})")
+            else:
+                self._wander()
             return
         if self.frontier_goal is not None and self.frontier_goal[0] == seek and self.frontier_goal[1] in edge:
             cell = self.frontier_goal[1]  # kept until it is reached or seen around: no walking to and fro
@@ -475,6 +484,16 @@ class Explorer:
             self.used += 1
             if self.scene.pos == start:
                 break
+
+    def _blocker(self) -> str | None:
+        """A creature next to the player that can be killed without harm, when no edge of the
+        seen map can be reached: one standing in the only way out of a tunnel or a nook."""
+        px, py = self.scene.pos
+        for (x, y), kind in sorted(self.scene.visible.items()):
+            spec = self.world.npc_objects.get(kind)
+            if abs(x - px) + abs(y - py) == 1 and kind in CREATURES and spec is not None and spec.defeatable and not spec.killing_hurts:
+                return kind
+        return None
 
     def _ahead(self, frontier: list[tuple[int, int]]) -> list[tuple[int, int]]:
         """Frontier cells ranked by how far they lie along the heading, for their distance."""
@@ -958,7 +977,7 @@ class Explorer:
             need = self._short_for(name)
             if need:
                 return self._gather(need, depth)
-            return self._collect_action(name) if name in self._reachable() else Seek(name)
+            return self._collect_action(name) if name in self._reachable() else self._mine_to(name) or Seek(name)
         if kind == "place":
             demand, missing = recipes.demand_of(self.world, goal)
         else:
@@ -1093,7 +1112,17 @@ class Explorer:
         material = source.material
         if material in self._reachable():
             return self._collect_action(material)
-        return Seek(material)
+        return self._mine_to(material) or Seek(material)
+
+    def _mine_to(self, material: str) -> "Dig | None":
+        """A tunnel through stone to ``material`` seen but out of reach, when stone can be mined
+        now: ores lie inside mountains, and a search of the map's edge walks away from them."""
+        if (material == "stone" or material not in self.scene.known or "stone" not in self.world.collect
+                or "stone" in self.beliefs.walkable or self.dig_cooling.get(material, 0) > self.used
+                or not self._expected("collect(stone)")):
+            return None
+        found = self._tunnel_path([material])
+        return Dig(found[1], found[0]) if found is not None else None
 
     def _place(self, thing: str, anchors: tuple[str, ...]) -> str | Walk | None:
         """Place ``thing`` in front of a spot a few moves away from which every ``anchors`` station
