@@ -336,6 +336,24 @@ def test_the_explorer_tunnels_through_stone_to_a_material_seen_out_of_reach_and_
     assert explorer._dig() is None, "its collect has been tried"
 
 
+def test_a_tunnel_to_lava_that_is_walked_on_ends_walking_toward_it():
+    from test_mars_support import put
+
+    ex = importlib.import_module("walle_asp.envs.mars.explore")
+
+    explorer = _staged_explorer("task", ground="grass", radius=7, vitals=9)  # task: lava is walkable, and kills
+    assert "lava" in explorer.beliefs.avoid
+    px, py = explorer.scene.pos
+    lava = put(explorer.env, (1, 2), "lava")
+    explorer.scene.observe(explorer.env)
+    cells, material = explorer._tunnel_path(["lava"])
+    (ax, ay), (bx, by) = ([explorer.scene.pos] + list(cells))[-2:]
+    assert material == "lava" and (2 * bx - ax, 2 * by - ay) == lava, ("a move toward lava enters it: it is faced by walking at it", cells)
+    explorer._tunnel(ex.Dig(material, cells))
+    assert [t.action for t in explorer.transitions] == ["drink(lava)"] and explorer.transitions[0].success
+    assert not explorer.env.done
+
+
 def test_an_item_seen_only_behind_stone_is_mined_to_not_searched_for(monkeypatch):
     ex = importlib.import_module("walle_asp.envs.mars.explore")
 

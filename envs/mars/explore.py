@@ -379,36 +379,48 @@ class Explorer:
 
     def _tunnel_path(self, targets: list[str]) -> tuple[tuple[tuple[int, int], ...], str] | None:
         """The cheapest cells (a step each, a mined stone three) from here to a cell beside one of
-        ``targets``, over cells believed enterable or of stone (seen, no creature on it)."""
+        ``targets``, over cells believed enterable or of stone (seen, no creature on it). A target
+        a move would enter (lava where it is walked on) is faced only by walking toward it: its
+        cell must be the one ahead of the last move."""
         scene = self.scene
         enter = scene.enterable()
         mineable = scene.holding("stone")
         for cell in scene.objects:
             mineable[cell] = False
-        goal = np.zeros(scene.area, bool)
-        which: dict[tuple[int, int], str] = {}
-        for m in targets:
-            spots = scene.holding(m)
-            near = _dilate4(spots) & ~spots & (enter | mineable)
-            for x, y in np.argwhere(near & ~goal):
-                which[(int(x), int(y))] = m
-            goal |= near
-        start = scene.pos
-        best = {start: (0, 0)}
-        back: dict[tuple[int, int], tuple[int, int]] = {}
-        queue = [(0, 0, start)]
+        spots = {m: scene.holding(m) for m in targets}
+        straight = [m for m in targets if m in self.beliefs.walkable or m in self.beliefs.avoid]
+        near = {m: _dilate4(spots[m]) & ~spots[m] & (enter | mineable) for m in targets if m not in straight}
+
+        def arrived(cell: tuple[int, int], heading: int) -> str | None:
+            for m in targets:
+                if m in near:
+                    if near[m][cell]:
+                        return m
+                elif heading >= 0:
+                    dx, dy = DIRECTIONS[MOVE_ORDER[heading]]
+                    ahead = (cell[0] + dx, cell[1] + dy)
+                    if scene.inside(ahead) and spots[m][ahead]:
+                        return m
+            return None
+
+        start = (scene.pos, -1)
+        best = {start: 0}
+        back: dict[tuple[tuple[int, int], int], tuple[tuple[int, int], int]] = {}
+        queue = [(0, 0, scene.pos, -1)]
         while queue:
-            cost, stones, cell = heapq.heappop(queue)
-            if best.get(cell, (None,))[0] != cost:
+            cost, stones, cell, heading = heapq.heappop(queue)
+            state = (cell, heading)
+            if best.get(state) != cost:
                 continue
-            if goal[cell] and cell != start:
-                path = [cell]
+            found = arrived(cell, heading) if cell != scene.pos else None
+            if found is not None:
+                path = [state]
                 while path[-1] in back:
                     path.append(back[path[-1]])
-                return tuple(reversed(path[:-1])), which[cell]
+                return tuple(c for c, _ in reversed(path[:-1])), found
             if cost >= DIG_REACH:
                 continue
-            for name in MOVE_ORDER:
+            for index, name in enumerate(MOVE_ORDER):
                 dx, dy = DIRECTIONS[name]
                 nxt = (cell[0] + dx, cell[1] + dy)
                 if not scene.inside(nxt):
@@ -417,10 +429,11 @@ class Explorer:
                 if not (enter[nxt] or mined) or stones + mined > DIG_STONES:
                     continue
                 step = cost + (3 if mined else 1)
-                if nxt not in best or step < best[nxt][0]:
-                    best[nxt] = (step, stones + mined)
-                    back[nxt] = cell
-                    heapq.heappush(queue, (step, stones + mined, nxt))
+                key = (nxt, index)
+                if key not in best or step < best[key]:
+                    best[key] = step
+                    back[key] = state
+                    heapq.heappush(queue, (step, stones + mined, nxt, index))
         return None
 
     def _tunnel(self, dig: "Dig") -> None:
