@@ -364,18 +364,17 @@ class Explorer:
     def _dig(self) -> "Dig | None":
         """A tunnel to the nearest material seen but out of reach whose collect (or drink) was
         never tried, when stone can be mined now (see DIGS)."""
-        if self.digs >= DIGS or "stone" not in self.world.collect or not self._expected("collect(stone)"):
+        if self.digs >= DIGS or not self._expected("collect(stone)"):
             return None
         reachable = self._reachable()
         targets = [m for m in sorted(self.world.collect) if m in self.scene.known and m not in reachable
                    and not self.seen[(self._collect_action(m), True)] and not self.seen[(self._collect_action(m), False)]]
-        if not targets:
-            return None
-        found = self._tunnel_path(targets)
-        if found is None:
-            return None
-        cells, material = found
-        return Dig(material, cells)
+        return self._tunnel_to(targets) if targets else None
+
+    def _tunnel_to(self, targets: list[str]) -> "Dig | None":
+        """The tunnel of :meth:`_tunnel_path` to one of ``targets``, when stone can be mined now."""
+        found = self._tunnel_path(targets) if self._expected("collect(stone)") else None
+        return Dig(found[1], found[0]) if found is not None else None
 
     def _tunnel_path(self, targets: list[str]) -> tuple[tuple[tuple[int, int], ...], str] | None:
         """The cheapest cells (a step each, a mined stone three) from here to a cell beside one of
@@ -633,10 +632,10 @@ class Explorer:
                     if step is not None and not _exploring(step):
                         return step
             seen = [m for m in sources if m in self.scene.known and not self._short_for(m)]
-            if inv["drink"] <= LOW and seen and not set(seen) & reachable and self._expected("collect(stone)"):
-                found = self._tunnel_path(seen)  # seen behind stone (lava in a cave)
-                if found is not None:
-                    return Dig(found[1], found[0])
+            if inv["drink"] <= LOW and seen and not set(seen) & reachable:
+                dig = self._tunnel_to(seen)  # seen behind stone (lava in a cave)
+                if dig is not None:
+                    return dig
             if inv["drink"] <= LOW and sources and not set(sources) & self.scene.known:
                 seek = Seek(sources[0])  # nothing that gives drink seen yet: food in reach first
         if inv["food"] <= (DUSK_FOOD if dusk else LOW):
@@ -1130,12 +1129,10 @@ class Explorer:
     def _mine_to(self, material: str) -> "Dig | None":
         """A tunnel through stone to ``material`` seen but out of reach, when stone can be mined
         now: ores lie inside mountains, and a search of the map's edge walks away from them."""
-        if (material == "stone" or material not in self.scene.known or "stone" not in self.world.collect
-                or "stone" in self.beliefs.walkable or self.dig_cooling.get(material, 0) > self.used
-                or not self._expected("collect(stone)")):
+        if (material == "stone" or material not in self.scene.known or "stone" in self.beliefs.walkable
+                or self.dig_cooling.get(material, 0) > self.used):
             return None
-        found = self._tunnel_path([material])
-        return Dig(found[1], found[0]) if found is not None else None
+        return self._tunnel_to([material])
 
     def _place(self, thing: str, anchors: tuple[str, ...]) -> str | Walk | None:
         """Place ``thing`` in front of a spot a few moves away from which every ``anchors`` station
