@@ -603,3 +603,52 @@ def test_a_thirsty_explorer_tunnels_to_water_seen_behind_stone():
     env.player.inventory["wood_pickaxe"] = 1
     px, py = explorer.scene.pos
     assert explorer._survival() == ex.Dig("water", ((px + 1, py), (px + 2, py), (px + 3, py)))
+
+
+def _explorer_in_a_nook():
+    """An explorer in a 2x2 nook walled by trees, facing its one gap (test_ways_out's nook),
+    with wood and saplings to place a table or a plant."""
+    from test_mars_support import give
+    from test_ways_out import _nook
+
+    explorer = _staged_explorer("default", ground="grass", vitals=9)
+    cells = _nook(explorer.env)
+    give(explorer.env, wood=9, sapling=1)
+    explorer.scene.reset()
+    explorer.scene.observe(explorer.env)
+    outside = (cells["gap"][0] - 1, cells["gap"][1])
+    return explorer, cells, outside
+
+
+def test_a_station_is_not_placed_in_the_one_gap_of_a_nook():
+    ex = importlib.import_module("walle_asp.envs.mars.explore")
+
+    explorer, cells, outside = _explorer_in_a_nook()
+    assert explorer.scene.shuts_in(cells["gap"])
+    step = explorer._place("table", anchors=())
+    assert isinstance(step, ex.Walk) and step.then == "place(table)", step
+    chosen, choose = iter([step]), explorer._choose
+    explorer._choose = lambda: next(chosen, None) or choose()
+    explorer._act()
+    assert [(t.action, t.success) for t in explorer.transitions] == [("place(table)", True)]
+    assert explorer.env.engine.world[cells["gap"]][0] == "grass", "the gap stays open"
+    explorer.scene.observe(explorer.env)
+    assert explorer.scene.distances()[outside] >= 0, "the field outside is still in reach"
+
+
+def test_no_probe_or_farm_fills_the_one_gap_of_a_nook(monkeypatch):
+    explorer, _, _ = _explorer_in_a_nook()
+    offered = []
+
+    class Capture:
+        def choices(self, population, weights):
+            offered.extend(population)
+            return [population[0]]
+
+    monkeypatch.setattr(explorer, "rng", Capture())
+    explorer._probe()
+    placed = sorted(a for a in offered if a.startswith("place("))
+    assert placed == ["place(furnace)", "place(stone)"], "only places that fail here (no stone held) are probed"
+    monkeypatch.setattr(explorer, "_food_sources", lambda thirst=False: ["plant"])
+    assert explorer._farm(explorer._reachable()) != "place(plant)"
+

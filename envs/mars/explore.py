@@ -782,7 +782,7 @@ class Explorer:
             return WAIT if "plant" in self.scene.visible.values() else "go_to(plant)"
         rule = self.world.place["plant"]
         if all(self._have(i) >= n for i, n in rule.uses.items()):
-            if facing_of(self.env) in rule.where:
+            if facing_of(self.env) in rule.where and not self._walls_in(self.scene.front()):
                 return "place(plant)"
             ground = [m for m in sorted(rule.where) if m in reachable and m not in self.world.harmful_ground()]
             return f"go_to({ground[0]})" if ground else None
@@ -815,8 +815,10 @@ class Explorer:
         options: list[tuple[str, float]] = []
         for tool in MAKEABLE:
             options.append((f"make({tool})", 1.0))
+        walls_in = self._walls_in(self.scene.front())
         for thing in PLACEABLE:
-            options.append((f"place({thing})", 1.0))
+            if not (walls_in and self._expected(f"place({thing})")):
+                options.append((f"place({thing})", 1.0))
         for material in MATERIALS:
             weight = 0.9 if material in reachable else (0.15 if material in known else 0.05)
             options.append((self._collect_action(material), weight))
@@ -872,6 +874,12 @@ class Explorer:
     def _novelty(self, action: str) -> float:
         expected = self._expected(action)
         return NOVEL_OUTCOME if expected is not None and not self.seen[(action, expected)] else 1.0
+
+    def _walls_in(self, cell: tuple[int, int], stand: tuple[int, int] | None = None) -> bool:
+        """Whether filling ``cell`` would shut the player in (see ``Scene.shuts_in``) while it
+        cannot mine stone to dig its way out: a table set in the one gap of a nook, with no
+        pickaxe, walls it in for the rest of the episode."""
+        return not self._expected("collect(stone)") and self.scene.shuts_in(cell, stand)
 
     def _expected(self, action: str) -> bool | None:
         """Whether ``action`` would succeed from here by what the world asks of the inventory and
@@ -1214,7 +1222,7 @@ class Explorer:
             following = []
             for (pos, facing), moves in frontier:
                 front = (pos[0] + facing[0], pos[1] + facing[1])
-                if scene.inside(front) and allowed[front] and stand[pos]:
+                if scene.inside(front) and allowed[front] and stand[pos] and not self._walls_in(front, stand=pos):
                     return moves
                 if depth == PLACE_MOVES:
                     continue
