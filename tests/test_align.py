@@ -119,13 +119,16 @@ fails(r_cs_table_needs_wood,T) :- occurs(T,place(table)), count(T,wood,N), N < 1
     assert kept == {"r_cs_furnace_needs_stone", "r_cs_furnace_uses_stone", "r_cs_table_needs_wood"}
 
 
-def test_a_refuted_where_rule_is_revised_to_what_was_not_refuted():
-    prior = gate_text("""
+PLANT_ON_GRASS = """
 % cs_on/2: where a plant grows, by common sense
 cs_on(plant,grass).
 % r_cs_plant_where: a plant can only be placed on grass
 fails(r_cs_plant_where,T) :- occurs(T,place(plant)), holds(T,facing(M)), not cs_on(plant,M).
-""", "prior.lp")
+"""
+
+
+def test_a_refuted_where_rule_is_narrowed_to_where_it_was_seen_to_fail():
+    prior = gate_text(PLANT_ON_GRASS, "prior.lp")
     seen = [
         Transition(id="t1", before=["facing(sand)", "has(sapling,1)"], action="place(plant)", success=True, after=["facing(plant)"]),
         Transition(id="t2", before=["facing(grass)", "has(sapling,1)"], action="place(plant)", success=True, after=["facing(plant)"]),
@@ -136,12 +139,26 @@ fails(r_cs_plant_where,T) :- occurs(T,place(plant)), holds(T,facing(M)), not cs_
     rules = {r.id: r for r in aligner.model.rules}
     assert "r_cs_plant_where" not in rules
     revised = rules["r_cs_plant_where_revised"]
-    assert revised.clause.endswith("not cs_on(plant,M), not holds(T,facing(sand)).")
-    assert "except sand, where it was seen to succeed" in revised.gloss
+    assert revised.clause.endswith("not cs_on(plant,M), holds(T,facing(tree)).")
+    assert "only tree, where it was seen to fail" in revised.gloss
     assert revised.provenance.source == ("r_cs_plant_where",)
-    water = Transition(id="t4", before=["facing(water)", "has(sapling,1)"], action="place(plant)", success=False, after=["facing(water)"])
-    report = check([aligner.model], seen + [water], explain=False)
-    assert not report.mispredicted
+    # once "only on grass" is refuted, a ground never tried is not presumed to refuse the plant
+    stone = Transition(id="t4", before=["facing(stone)", "has(sapling,1)"], action="place(plant)", success=True, after=["facing(plant)"])
+    tree = Transition(id="t5", before=["facing(tree)", "has(sapling,1)"], action="place(plant)", success=False, after=["facing(tree)"])
+    report = check([aligner.model], seen + [stone, tree], explain=False)
+    assert report.ok and not report.mispredicted
+
+
+def test_a_narrowed_where_rule_names_every_ground_it_failed_on():
+    prior = gate_text(PLANT_ON_GRASS, "prior.lp")
+    seen = [Transition(id="t1", before=["facing(sand)", "has(sapling,1)"], action="place(plant)", success=True, after=["facing(plant)"])]
+    seen += [Transition(id=f"t{i}", before=[f"facing({m})", "has(sapling,1)"], action="place(plant)", success=False, after=[f"facing({m})"])
+             for i, m in enumerate(("water", "tree"), start=2)]
+    aligner = Aligner(prior, AlignConfig(learn_effects=False))
+    aligner.step(seen)
+    revised = {r.id: r for r in aligner.model.rules}["r_cs_plant_where_revised"]
+    assert revised.clause.endswith("holds(T,facing((tree;water))).")
+    assert check([aligner.model], seen, explain=False).ok
 
 
 def test_a_certain_effect_seen_only_sometimes_is_kept_as_a_chance_at_the_rate_seen():

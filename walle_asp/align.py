@@ -142,36 +142,39 @@ def _unheld_alike(prior: RuleSet, survivors: Sequence[Rule], report: CheckReport
 
 def _revisions(prior: RuleSet, survivors: Sequence[Rule], buffer: Sequence[Transition]) -> list[Rule]:
     """Refuted failure rules of the prior that read what the player faces or stands on through a
-    variable (``holds(T,facing(M))``), each specialised to exclude the values its contradicting
-    successes held: the least change that makes it consistent keeps the part nobody refuted (a
-    plant seen placed on sand no longer "can only be placed on grass", yet still not on a tree)."""
+    variable (``holds(T,facing(M))``), each narrowed to the values it was seen to fail on that no
+    surviving rule explains, and never seen to succeed on: once a plant took root on sand, "only
+    on grass" says nothing of the other grounds, while the tree it would not go on stays a
+    failure. (Mars's worlds bear this out: a plant grows on grass alone, or on every ground but
+    trees; a revision that kept "not on what was not seen to work" failed on the first new ground.)"""
     kept_ids = {r.id for r in survivors}
     revisable = [r for r in prior.rules if r.id not in kept_ids and r.kind == "fail" and _OPEN_CONTEXT.search(r.clause)]
     if not revisable:
         return []
     table = fire_table(prior, buffer)
+    kept_fail = [r for r in survivors if r.kind == "fail"]
+    own = fire_table(RuleSet(rules=tuple(kept_fail)), buffer) if kept_fail else None
+    explained = frozenset(t for fired in own.fires.values() for t in fired) if own else frozenset()
     by_id = {t.id: t for t in buffer}
     out = []
     for rule in revisable:
         kinds = {m["kind"] for m in _OPEN_CONTEXT.finditer(rule.clause)}
-        refuting = [by_id[t] for t in sorted(table.fires.get(rule.id, ())) if by_id[t].success]
-        excluded: set[str] = set()
-        for t in refuting:
-            held = [f for f in t.before if f.split("(")[0] in kinds]
-            if not held:
-                break
-            excluded.update(held)
-        else:
-            if not excluded:
-                continue
-            new_id = f"{rule.id}_revised"
-            head = f"fails({rule.id},T)"
-            if not rule.clause.startswith(head):
-                continue
-            clause = f"fails({new_id},T)" + rule.clause[len(head):-1] + "".join(f", not holds(T,{f})" for f in sorted(excluded)) + "."
-            seen = ", ".join(sorted(f.split("(", 1)[1][:-1] for f in excluded))
-            gloss = f"{rule.gloss} (revised: except {seen}, where it was seen to succeed)" if rule.gloss else f"revised: except {seen}"
-            out.append(Rule(id=new_id, clause=clause, kind="fail", gloss=gloss, provenance=Provenance(learner="revision", source=(rule.id,))))
+        if len(kinds) != 1:
+            continue
+        fired = [by_id[t] for t in sorted(table.fires.get(rule.id, ()))]
+        worked = {f for t in fired if t.success for f in t.before if f.split("(")[0] in kinds}
+        failed = {f for t in fired if not t.success and not t.stochastic and t.id not in explained for f in t.before if f.split("(")[0] in kinds}
+        values = sorted(f.split("(", 1)[1][:-1] for f in failed - worked)
+        head = f"fails({rule.id},T)"
+        if not values or not rule.clause.startswith(head):
+            continue
+        new_id = f"{rule.id}_revised"
+        (kind,) = kinds
+        pooled = values[0] if len(values) == 1 else "(" + ";".join(values) + ")"
+        clause = f"fails({new_id},T)" + rule.clause[len(head):-1] + f", holds(T,{kind}({pooled}))."
+        seen = ", ".join(values)
+        gloss = f"{rule.gloss} (revised: only {seen}, where it was seen to fail)" if rule.gloss else f"revised: only {seen}"
+        out.append(Rule(id=new_id, clause=clause, kind="fail", gloss=gloss, provenance=Provenance(learner="revision", source=(rule.id,))))
     defined = [(name, int(arity)) for r in prior.rules if r.kind == "aux" for name, arity in [r.id.rsplit("/", 1)]]
     kept = []
     for rule in out:
