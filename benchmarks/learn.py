@@ -9,7 +9,11 @@ whether the world meets issue 5's bar: accuracy >= 0.99 and cover rate >= 0.95, 
 deterministic transitions (thresholds are, see DESIGN.md's metrics: an outcome the world draws at
 random cannot be predicted from the state), and no contradicting rule.
 
-    python benchmarks/learn.py [--worlds all|NAME,PATH,...] [--episodes 5] [--seed 1] [--test-seed 99] [--json]
+    python benchmarks/learn.py [--worlds all|NAME,PATH,draw:START..END,...] [--changes C1;C2;...]
+        [--episodes 5] [--seed 1] [--test-seed 99] [--jobs 1] [--json]
+
+``draw:901..912`` learns worlds drawn with ``world new`` (see ``benchmarks/drawn.py``); ``--jobs``
+learns that many worlds at a time (each world's figures are the same either way, its seconds not).
 """
 
 from __future__ import annotations
@@ -18,14 +22,17 @@ import argparse
 import json
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from drawn import resolve  # noqa: E402
 
 from walle_asp.align import cover_rate  # noqa: E402
 from walle_asp.consistency import check  # noqa: E402
 from walle_asp.envs.mars.explore import explore  # noqa: E402
-from walle_asp.envs.mars.world import PRESETS  # noqa: E402
 from walle_asp.learning import default_prior, learn_world  # noqa: E402
 
 BAR_ACCURACY = 0.99
@@ -68,6 +75,9 @@ def measure(world: str, episodes: int, seed: int, test_seed: int, steps: int, te
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--worlds", default="all")
+    p.add_argument("--changes", default="seven", help="change sets for draw: ranges, taken in turn: seven (default), session4, or ';'-separated sets")
+    p.add_argument("--draw-dir", default=None, help="where drawn worlds are written (default a temporary folder)")
+    p.add_argument("--jobs", type=int, default=1)
     p.add_argument("--episodes", type=int, default=5)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--test-seed", type=int, default=99)
@@ -75,8 +85,13 @@ def main(argv=None) -> int:
     p.add_argument("--test-steps", type=int, default=400)
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
-    worlds = list(PRESETS) if a.worlds == "all" else a.worlds.split(",")
-    rows = [measure(w, a.episodes, a.seed, a.test_seed, a.steps, a.test_steps) for w in worlds]
+    try:
+        worlds = resolve(a.worlds, changes=a.changes, folder=a.draw_dir)
+    except ValueError as e:
+        p.error(str(e))
+    n = len(worlds)
+    with ProcessPoolExecutor(max_workers=max(1, a.jobs)) as pool:
+        rows = list(pool.map(measure, worlds, [a.episodes] * n, [a.seed] * n, [a.test_seed] * n, [a.steps] * n, [a.test_steps] * n))
     if a.json:
         print(json.dumps(rows, indent=2))
         return 0
