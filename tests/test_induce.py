@@ -570,3 +570,50 @@ def test_a_make_failing_where_a_known_station_was_never_put_down_blames_the_stat
     assert known[0].rule.clause == "fails(r_make_wood_pickaxe_no_near_furnace,T) :- occurs(T,make(wood_pickaxe)), not holds(T,near(furnace))."
     unknown = {c.rule.id for c in failure_candidates(rows, ModeBias(known_stations=()), actions=["make(wood_pickaxe)"])}
     assert "r_make_wood_pickaxe_no_near_furnace" not in unknown, "a furnace never seen is no literal"
+
+
+def test_a_drifting_gain_that_ticked_down_in_the_same_step_counts_as_a_sighting():
+    # survival_task: lava gave two drink, then one (thirst struck in the same step): no amount twice
+    walks = [T(i, ["has(drink,5)"], "go_to(tree)", True, ["has(drink,4)"]) for i in range(3)]
+    lava = [
+        T(10, ["has(drink,0)", "has(sapling,1)"], "collect(lava)", True, ["has(drink,2)", "has(sapling,1)"]),
+        T(11, ["has(drink,2)", "has(sapling,1)"], "collect(lava)", True, ["has(drink,3)", "has(sapling,1)"]),
+    ]
+    rules = {c.rule.id: c.rule for c in effect_candidates(walks + lava)}
+    assert rules["r_collect_lava_may_gains_drink_2"].kind == "may"
+    assert "r_collect_lava_may_gains_drink_1" not in rules, "the lesser amount is the tick, not a second rule"
+    ones = [lava[1], lava[1].model_copy(update={"id": "t12"})]
+    assert "r_collect_lava_may_gains_drink_2" not in {c.rule.id for c in effect_candidates(walks + ones)}, "no gain of two was seen"
+
+
+LAVA_BY_A_PATH = [
+    T(1, ["has(sapling,6)", "has(diamond,3)", "near(grass)"], "collect(lava)", True, ["has(sapling,6)", "has(diamond,3)", "near(grass)"]),
+    T(2, ["has(sapling,6)", "has(diamond,3)", "near(coal)"], "collect(lava)", True, ["has(sapling,6)", "has(diamond,3)", "near(coal)"]),
+    T(3, ["has(stone,2)", "near(path)"], "collect(lava)", False),
+    T(4, ["has(stone,3)", "has(diamond,1)", "near(path)"], "collect(lava)", False),
+    T(5, ["has(stone,3)", "near(path)", "near(water)"], "collect(lava)", False),
+    T(6, ["has(sapling,2)", "facing(grass)"], "place(plant)", True, ["has(sapling,1)", "facing(plant)"]),
+]
+
+
+def test_a_missing_sapling_weighs_less_than_something_nearby():
+    # survival_task, learn seed 1: "lava fails near a path" was learnt where a sapling was missing
+    _assert_lighter(LAVA_BY_A_PATH, "collect(lava)", "r_collect_lava_lacks_sapling_1", "r_collect_lava_near_path")
+
+
+def test_a_missing_sapling_weighs_less_than_holding_too_much():
+    _assert_lighter(LAVA_BY_A_PATH, "collect(lava)", "r_collect_lava_lacks_sapling_1", "r_collect_lava_stone_ge_2")
+
+
+def test_what_the_map_happens_to_show_is_no_suspect_beside_a_missing_item():
+    # one failure without a sapling, a plant in sight and in reach; the successes held a sapling
+    lava = [
+        T(1, ["has(sapling,1)"], "collect(lava)", True),
+        T(2, ["has(sapling,1)"], "collect(lava)", True),
+        T(3, ["sees(plant)", "reachable(plant)"], "collect(lava)", False),
+        T(6, ["has(sapling,2)", "facing(grass)"], "place(plant)", True, ["has(sapling,1)", "facing(plant)"]),
+    ]
+    cands = failure_candidates(lava, actions=["collect(lava)"])
+    best = min(cands, key=lambda c: (-c.support, c.size, c.rule.id))
+    assert best.rule.id == "r_collect_lava_lacks_sapling_1", sorted((c.support, c.size, c.rule.id) for c in cands)
+    assert not [c.rule.id for c in cands if "lacks_sapling" in c.rule.id and "plant" in c.rule.id]

@@ -120,7 +120,9 @@ def _inventory_effects(action, rows, drifting, background, total, passive_rate, 
     out = []
     changes = [inventory_changes(b, a) for b, a in rows]
     counts = Counter(e for c in changes for e in c)
-    for effect, seen in sorted(counts.items()):
+    ticked = _ticked_gains(counts, drifting)
+    for effect, raw in sorted(counts.items()):
+        seen = raw + ticked.get(effect, 0)
         item = _item(effect)
         if seen < MIN_OBSERVED or (item in filled and effect.startswith("gained(")):
             continue
@@ -134,12 +136,25 @@ def _inventory_effects(action, rows, drifting, background, total, passive_rate, 
                 out.append(_candidate(f"{base}_if_{_slug(guard.slug())}", action, effect, (guard,), seen, learner, "effect"))
                 continue
         freq = seen / len(rows)
-        elsewhere = (background[effect] - seen) / max(1, total - len(rows))
+        elsewhere = (background[effect] - raw) / max(1, total - len(rows))
         if item in drifting:
             elsewhere = max(elsewhere, passive_rate.get(effect, 0.0))
         unexplained = effect.startswith("gained(") and elsewhere == 0  # no other action, nor time passing, gave it
         if freq >= MIN_CHANCE and freq >= 3 * elsewhere and (item not in drifting or seen >= 3 or unexplained):
             out.append(_candidate(f"r_{_slug(action)}_may_{_effect_slug(effect)}", action, effect, (), seen, learner, "may", freq))
+    return out
+
+
+def _ticked_gains(counts: Counter, drifting: set[str]) -> Counter:
+    """Per gain of K >= 2 of a drifting vital that was seen, the successes that showed K - 1: the
+    vital ticked down in the same step (lava that gives two drink showed one at the second of its
+    two collects, and neither amount was seen twice)."""
+    out: Counter = Counter()
+    for effect in counts:
+        if effect.startswith("gained(") and _item(effect) in drifting:
+            item, k = _item(effect), int(effect[:-1].rpartition(",")[2])
+            if k >= 2:
+                out[effect] = counts.get(f"gained({item},{k - 1})", 0)
     return out
 
 

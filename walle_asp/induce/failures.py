@@ -187,11 +187,15 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     for an item not used up by this action that is no tool (a raw material, as likely to have been
     held by chance as needed); plus three (a literal's worth) when it reads a ``weak`` fluent, two
     when it reads the count of a drifting item (a vital's level explains failures by coincidence);
-    plus one when it blames holding at least so many of an item (too much of something is seldom why
-    an action fails); plus one when it blames not facing something (one thing is faced at a time, so
-    that holds almost everywhere: what is missing nearby is the likelier cause); plus one when it
-    blames something being nearby (what is near seldom stops an action, and grass is near almost
-    everywhere: of "fails near grass" and "fails with no furnace near", the second); plus one when
+    plus three (a literal's worth) when it blames holding at least so many of an item (too much of
+    something is seldom why an action fails: of "lava fails holding two stones" and "lava fails
+    with no sapling", where every failure held stones and lacked the sapling every success held,
+    the second); plus one when it blames not facing something (one thing is faced at a time, so
+    that holds almost everywhere: what is missing nearby is the likelier cause); plus three (a
+    literal's worth) when it blames something being nearby (what is near seldom stops an action,
+    and grass is near almost everywhere: of "fails near grass" and "fails with no furnace near", the
+    second; lava collected twice with six saplings and failing three times without, each time by a
+    path, was "fails near a path" while the extra weight was one); plus one when
     it blames something missing nearby that the player was never seen to put down, once something
     was (of "no furnace near" and "no diamond near", the station the player places), three (a
     literal's worth) when the action is not one seen to make a tool (of "water fails away from sand"
@@ -217,9 +221,9 @@ def _weight(literals: Sequence[Literal], consumed: dict[str, int], roles: ItemRo
     hoards = any(lit.family == "lacks" and lit.k > 1 and lit.subject not in consumed for lit in literals)
     reads_weak = 3 * any(lit.family in ("holds", "absent") and lit.subject.split("(")[0] in weak for lit in literals)
     vital = 2 * any(lit.family in ("lacks", "holds_at_least") and lit.subject in roles.drifting for lit in literals)
-    excess = any(lit.family == "holds_at_least" and lit.subject not in roles.drifting for lit in literals)
+    excess = 3 * any(lit.family == "holds_at_least" and lit.subject not in roles.drifting for lit in literals)
     unfaced = any(lit.family == "absent" and lit.subject.startswith("facing(") for lit in literals)
-    crowded = any(lit.family == "holds" and lit.subject.startswith("near(") for lit in literals)
+    crowded = 3 * any(lit.family == "holds" and lit.subject.startswith("near(") for lit in literals)
     unplaced = bool(roles.placed) and any(lit.family == "absent" and lit.subject.startswith("near(") and lit.subject[5:-1] not in roles.placed for lit in literals)
     makes_nothing = bool(roles.makers) and action_name is not None and action_name not in roles.makers
     unplaced_weight = (3 if makes_nothing else 1) * unplaced  # stations serve makes
@@ -251,6 +255,10 @@ def _consumed(views: Sequence[StateView], transitions: Sequence[Transition], idx
     return {item: next(iter(ds)) for item, ds in amounts.items() if len(ds) == 1}
 
 
+def _weak(lit: Literal, bias: ModeBias) -> bool:
+    return lit.family in ("holds", "absent") and lit.subject.split("(", 1)[0] in bias.weak_fluent_names
+
+
 def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: dict[str, int], bias: ModeBias, roles: ItemRoles = ItemRoles(), maker: bool = False, kind: str | None = None) -> list[tuple[tuple[Literal, ...], int, bool]]:
     """One-literal bodies; where several explain exactly the same few failures (fewer than
     ``decisive_support``) and no success tells them apart by what it used up, their conjunction
@@ -263,7 +271,10 @@ def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: d
     ``kind`` the prior names no requirement for (``bias.suspect_tools`` given and without it:
     drinking needs nothing), no kind of item is likelier than another, and every suspect stays
     (in ``survival_task`` water needs a sapling, and every drink seen to work also held an iron
-    sword: "not without an iron sword" kept the player from the very drink that would tell)."""
+    sword: "not without an iron sword" kept the player from the very drink that would tell). A
+    weak fluent (``bias.weak_fluent_names``) is a suspect only where no other literal is: lava,
+    collected three times with a sapling and failing once without, was "fails with no sapling,
+    a plant in sight and in reach", which outweighed "fails near a path and water"."""
     by_cover: dict[int, list[Literal]] = defaultdict(list)
     for lit in alone:
         by_cover[cover[lit][0]].append(lit)
@@ -278,6 +289,7 @@ def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: d
                 group = stations or [lit for lit in lacking if lit.subject in roles.tools] or [lit for lit in lacking if lit.subject not in roles.spent] or group
             else:
                 group = stations or group
+            group = [lit for lit in group if not _weak(lit, bias)] or group
             group = sorted(group, key=lambda lit: lit.sort_key)[: bias.max_specific_literals]
             out.append((tuple(group), pos, True))
         else:
