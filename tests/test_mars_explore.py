@@ -336,6 +336,32 @@ def test_the_explorer_tunnels_through_stone_to_a_material_seen_out_of_reach_and_
     assert explorer._dig() is None, "its collect has been tried"
 
 
+def test_a_tunnel_clears_what_mined_stone_leaves_in_its_way():
+    # w3003 (world new --seed 3003 --change task): mined stone leaves a tree, a cut tree sand
+    from test_mars_support import put, stage
+
+    from walle_asp.envs.mars.explore import Explorer
+
+    world, _ = new_world(3003, "task")
+    assert world.collect["stone"].leaves.material == "tree" and not world.collect["stone"].require
+    explorer = Explorer(world, seed=0, steps=1000)
+    explorer._begin(0)
+    stage(explorer.env, ground="grass", radius=7, vitals=9)
+    explorer.scene.reset()
+    for x in range(2, 7):
+        for y in range(-2, 3):
+            put(explorer.env, (x, y), "stone")
+    diamond = put(explorer.env, (4, 0), "diamond")
+    explorer.scene.observe(explorer.env)
+    px, py = explorer.scene.pos
+    dig = explorer._dig()
+    assert dig is not None and dig.material == "diamond", dig
+    explorer._tunnel(dig)
+    assert [t.action for t in explorer.transitions] == ["collect(stone)", "collect(tree)", "collect(stone)", "collect(tree)", "collect(diamond)"]
+    assert all(t.success for t in explorer.transitions), [t.feedback for t in explorer.transitions]
+    assert explorer.scene.pos == (px + 3, py) and explorer.env.engine.world[diamond][0] == "sand"
+
+
 def test_a_tunnel_to_lava_that_is_walked_on_ends_walking_toward_it():
     from test_mars_support import put
 

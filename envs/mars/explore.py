@@ -144,6 +144,8 @@ DIG_REACH = 40
 out of reach whose collect or drink no episode has tried: lava and diamonds lie inside mountains,
 and common sense about them is what a run that never reaches them leaves untested. Taken with
 chance DIG per choice while one is open, at most DIG_STONES stones and DIG_REACH steps long."""
+CLEAR_COLLECTS = 3
+"""Collects a tunnel makes at most in one cell after its stone (see Explorer._clear)."""
 UNSEEN_SEEKS = 5
 """Frontier walks per episode, before a tool is made, toward materials not yet seen whose collect
 holding the tools now held was never tried (once the tool is made, it never will be)."""
@@ -450,7 +452,7 @@ class Explorer:
                 if self.env.done or tuple(int(v) for v in self.env.player.facing) != DIRECTIONS[direction]:
                     return
                 self._run("collect(stone)")
-                if self.env.done or self.env.engine.world[cell][0] == "stone":
+                if self.env.done or self.env.engine.world[cell][0] == "stone" or not self._clear(cell):
                     return
             if not self._safe_move(direction):
                 return
@@ -462,6 +464,24 @@ class Explorer:
         if not self.env.done and dig.material in self._reachable() and self._affordable(action):
             if self._approach(action) and not self.env.done:
                 self._run(action)
+
+    def _clear(self, cell: tuple[int, int]) -> bool:
+        """Collect, from where the player stands facing it, what mining a tunnel's stone left in
+        ``cell`` until it can be walked on (at most CLEAR_COLLECTS collects, each one the world lets
+        succeed and each changing the cell): where mined stone leaves a tree, a tunnel that stopped
+        at the tree mined one stone a time, the whole episode long (w3003, whose table costs eight
+        coal from diamonds inside the mountain). False when the cell stays in the way."""
+        for _ in range(CLEAR_COLLECTS):
+            left = self.env.engine.world[cell][0]
+            if left in self.beliefs.walkable or left in self.beliefs.avoid:
+                return True
+            action = self._collect_action(left)
+            if not self._expected(action):
+                return False
+            self._run(action)
+            if self.env.done or self.env.engine.world[cell][0] == left:
+                return False
+        return self.env.engine.world[cell][0] in self.beliefs.walkable
 
     def _explore_frontier(self, seek: str | None = None) -> None:
         """Walk (unrecorded) toward a cell at the edge of the seen map: when seeking a material,
