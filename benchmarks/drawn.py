@@ -12,7 +12,9 @@ can be run again on another commit.
 
 from __future__ import annotations
 
+import argparse
 import tempfile
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from walle_asp.envs.mars.generate import write_new_world
@@ -58,3 +60,22 @@ def resolve(worlds: str, *, changes: str = SEVEN, folder: str | Path | None = No
             write_new_world(seed, cycle[i % len(cycle)], path)
             out.append(str(path))
     return out
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The options a benchmark over worlds takes: ``--worlds``, ``--changes``, ``--draw-dir``, ``--jobs``."""
+    p.add_argument("--worlds", default="all")
+    p.add_argument("--changes", default="seven", help="change sets for draw: ranges, taken in turn: seven (default), session4, or ';'-separated sets")
+    p.add_argument("--draw-dir", default=None, help="where drawn worlds are written (default a temporary folder)")
+    p.add_argument("--jobs", type=int, default=1, help="worlds measured at a time")
+
+
+def measure_all(p: argparse.ArgumentParser, a: argparse.Namespace, measure, *args) -> list:
+    """``measure(world, *args)`` for every world of ``a.worlds``, ``a.jobs`` at a time, in order;
+    a bad ``--worlds`` or ``--changes`` is the parser's error."""
+    try:
+        worlds = resolve(a.worlds, changes=a.changes, folder=a.draw_dir)
+    except ValueError as e:
+        p.error(str(e))
+    with ProcessPoolExecutor(max_workers=max(1, a.jobs)) as pool:
+        return list(pool.map(measure, worlds, *([arg] * len(worlds) for arg in args)))

@@ -22,13 +22,12 @@ import argparse
 import json
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from drawn import resolve  # noqa: E402
+import drawn  # noqa: E402
 
 from walle_asp.align import cover_rate  # noqa: E402
 from walle_asp.consistency import check  # noqa: E402
@@ -74,10 +73,7 @@ def measure(world: str, episodes: int, seed: int, test_seed: int, steps: int, te
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--worlds", default="all")
-    p.add_argument("--changes", default="seven", help="change sets for draw: ranges, taken in turn: seven (default), session4, or ';'-separated sets")
-    p.add_argument("--draw-dir", default=None, help="where drawn worlds are written (default a temporary folder)")
-    p.add_argument("--jobs", type=int, default=1)
+    drawn.add_arguments(p)
     p.add_argument("--episodes", type=int, default=5)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--test-seed", type=int, default=99)
@@ -85,13 +81,7 @@ def main(argv=None) -> int:
     p.add_argument("--test-steps", type=int, default=400)
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
-    try:
-        worlds = resolve(a.worlds, changes=a.changes, folder=a.draw_dir)
-    except ValueError as e:
-        p.error(str(e))
-    n = len(worlds)
-    with ProcessPoolExecutor(max_workers=max(1, a.jobs)) as pool:
-        rows = list(pool.map(measure, worlds, [a.episodes] * n, [a.seed] * n, [a.test_seed] * n, [a.steps] * n, [a.test_steps] * n))
+    rows = drawn.measure_all(p, a, measure, a.episodes, a.seed, a.test_seed, a.steps, a.test_steps)
     if a.json:
         print(json.dumps(rows, indent=2))
         return 0

@@ -20,13 +20,12 @@ import argparse
 import hashlib
 import json
 import sys
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from drawn import resolve  # noqa: E402
+import drawn  # noqa: E402
 
 from walle_asp.consistency import check  # noqa: E402
 from walle_asp.envs.mars.explore import explore  # noqa: E402
@@ -50,14 +49,13 @@ def measure(world: str, seed: int, episodes: int, steps: int, twice: bool) -> di
         kind = t.action.split("(", 1)[0]
         if kind in outcomes:
             outcomes[kind].add(t.success)
-    stochastic = [t for t in transitions if t.stochastic]
     row = {
         "world": world,
         "records": len(transitions),
-        "stochastic": len(stochastic),
+        "stochastic": sum(t.stochastic for t in transitions),
         "accuracy": report.accuracy,
         "accuracy_deterministic": report.accuracy_deterministic,
-        "mispredicted": round((1 - (report.accuracy or 0.0)) * len(transitions)),
+        "mispredicted": report.false_positive + report.false_negative,
         "both_ways": [k for k in KINDS if len(outcomes[k]) == 2],
         "digest": _digest(transitions),
     }
@@ -70,22 +68,14 @@ def measure(world: str, seed: int, episodes: int, steps: int, twice: bool) -> di
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--worlds", default="all")
-    p.add_argument("--changes", default="seven", help="change sets for draw: ranges, taken in turn: seven (default), session4, or ';'-separated sets")
-    p.add_argument("--draw-dir", default=None, help="where drawn worlds are written (default a temporary folder)")
+    drawn.add_arguments(p)
     p.add_argument("--seed", type=int, default=3, help="explore seed (default 3)")
     p.add_argument("--episodes", type=int, default=3)
     p.add_argument("--steps", type=int, default=400)
-    p.add_argument("--jobs", type=int, default=1)
     p.add_argument("--twice", action="store_true", help="explore each world twice and compare the bytes")
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
-    try:
-        worlds = resolve(a.worlds, changes=a.changes, folder=a.draw_dir)
-    except ValueError as e:
-        p.error(str(e))
-    with ProcessPoolExecutor(max_workers=max(1, a.jobs)) as pool:
-        rows = list(pool.map(measure, worlds, *zip(*[(a.seed, a.episodes, a.steps, a.twice)] * len(worlds))))
+    rows = drawn.measure_all(p, a, measure, a.seed, a.episodes, a.steps, a.twice)
     if a.json:
         print(json.dumps(rows, indent=2))
         return 0
