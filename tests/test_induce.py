@@ -101,14 +101,19 @@ def test_drifting_vitals_only_get_chance_rules():
     assert "r_eat_cow_gains_food_5" not in kinds
 
 
-def test_a_drifting_vital_twice_gained_by_one_action_and_by_nothing_else_gets_a_chance_rule():
+def test_a_drifting_vital_gained_by_one_action_and_by_nothing_else_gets_a_chance_rule():
     walks = [T(i, ["has(drink,5)", "has(food,5)"], "go_to(tree)", True, ["has(drink,4)", "has(food,4)"]) for i in range(3)]
     lava = [T(10 + i, ["has(drink,3)", "has(sapling,1)"], "collect(lava)", True, ["has(drink,5)", "has(sapling,1)"]) for i in range(2)]
     rules = {c.rule.id: c.rule for c in effect_candidates(walks + lava)}
     rule = rules["r_collect_lava_may_gains_drink_2"]
     assert rule.kind == "may" and "observed after 100% of successes" in rule.gloss
-    once = {c.rule.id for c in effect_candidates(walks + lava[:1])}
-    assert "r_collect_lava_may_gains_drink_2" not in once, "one sighting is no rule"
+    once = {c.rule.id: c.rule for c in effect_candidates(walks + lava[:1])}
+    assert "observed after 100% of successes" in once["r_collect_lava_may_gains_drink_2"].gloss, "nothing else ever raised drink"
+    dry = T(12, ["has(drink,3)", "has(sapling,1)"], "collect(lava)", True, ["has(drink,3)", "has(sapling,1)"])
+    half = {c.rule.id: c.rule for c in effect_candidates(walks + lava[:1] + [dry])}
+    assert "observed after 50% of successes" in half["r_collect_lava_may_gains_drink_2"].gloss
+    cows = [T(40, ["has(drink,3)"], "attack(cow)", True, ["has(drink,5)"])]
+    assert "r_collect_lava_may_gains_drink_2" not in {c.rule.id for c in effect_candidates(walks + cows + lava[:1])}, "a cow gave it too: one sighting proves nothing"
     thirst = [T(20 + i, ["has(drink,5)"], "noop", True, ["has(drink,4)"]) for i in range(3)]
     walks_up = [T(30, ["has(drink,3)"], "go_to(tree)", True, ["has(drink,5)"])]
     explained = {c.rule.id for c in effect_candidates(walks + thirst + walks_up + lava)}
@@ -617,3 +622,27 @@ def test_what_the_map_happens_to_show_is_no_suspect_beside_a_missing_item():
     best = min(cands, key=lambda c: (-c.support, c.size, c.rule.id))
     assert best.rule.id == "r_collect_lava_lacks_sapling_1", sorted((c.support, c.size, c.rule.id) for c in cands)
     assert not [c.rule.id for c in cands if "lacks_sapling" in c.rule.id and "plant" in c.rule.id]
+
+
+KIN = [
+    T(1, ["has(wood,2)", "facing(water)"], "collect(water)", False),
+    T(2, ["has(coal,1)", "has(diamond,1)", "facing(water)"], "collect(water)", False),
+    T(3, ["has(sapling,1)", "facing(water)"], "collect(water)", True),
+    T(4, ["has(coal,1)", "facing(lava)"], "collect(lava)", False),
+    T(5, ["has(coal,1)", "has(diamond,1)", "has(sapling,1)", "has(wood,2)", "facing(lava)"], "collect(lava)", True),
+]
+
+
+def _best(cands, action):
+    mine = [c for c in cands if f"_{action}_" in c.rule.id]
+    return min(mine, key=lambda c: (-c.support, c.size, c.rule.id)).rule
+
+
+def test_a_few_failures_are_put_down_to_what_the_same_kind_of_action_was_seen_to_need():
+    cands = failure_candidates(KIN)
+    assert _best(cands, "collect_water").id == "r_collect_water_lacks_sapling_1"
+    assert _best(cands, "collect_lava").id == "r_collect_lava_lacks_sapling_1", "water needs a sapling: so may lava"
+    alone = failure_candidates(KIN[3:])
+    assert _best(alone, "collect_lava").id != "r_collect_lava_lacks_sapling_1", "without water's lesson it is a guess among three"
+    once = failure_candidates(KIN[1:])
+    assert _best(once, "collect_lava").id != "r_collect_lava_lacks_sapling_1", "water failed once: no lesson yet"

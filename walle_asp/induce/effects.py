@@ -85,6 +85,7 @@ def effect_candidates(transitions: Sequence[Transition], bias: ModeBias = ModeBi
     out: list[Candidate] = []
     for action in sorted(rows_by_action):
         rows = rows_by_action[action]
+        out.extend(_lone_gains(action, rows, drifting, background, total, passive_rate, learner))
         if len(rows) < MIN_OBSERVED:
             out.extend(_lone_costs(action, rows, drifting, bias, learner))
             continue
@@ -108,6 +109,28 @@ def _lone_costs(action, rows, drifting, bias: ModeBias, learner) -> list[Candida
     for effect in sorted(inventory_changes(before, after)):
         if effect.startswith("lost(") and _item(effect) not in drifting:
             out.append(_candidate(f"r_{_slug(action)}_{_effect_slug(effect)}", action, effect, (), 1, learner, "effect", size=0))
+    return out
+
+
+def _lone_gains(action, rows, drifting, background, total, passive_rate, learner) -> list[Candidate]:
+    """A gain of a drifting vital seen once, at one success of ``action``, that no other action
+    and no passing of time ever gave (vitals drift down, never up, by themselves): a chance rule
+    at the share of successes it showed in. Lava that gave two drink at the one collect a
+    sapling allowed was never collected with a sapling again, and common sense calls it
+    impossible: with no rule of it, nothing leads the player back to it."""
+    changes = [inventory_changes(b, a) for b, a in rows]
+    counts = Counter(e for c in changes for e in c)
+    ticked = _ticked_gains(counts, drifting)
+    out = []
+    for effect, raw in sorted(counts.items()):
+        if raw != 1 or ticked.get(effect, 0) or not effect.startswith("gained(") or _item(effect) not in drifting:
+            continue
+        item, k = _item(effect), int(effect[:-1].rpartition(",")[2])
+        if counts.get(f"gained({item},{k + 1})"):
+            continue  # the larger gain, ticked down in the same step
+        elsewhere = (background[effect] - raw) / max(1, total - len(rows))
+        if elsewhere == 0 and passive_rate.get(effect, 0.0) == 0:
+            out.append(_candidate(f"r_{_slug(action)}_may_{_effect_slug(effect)}", action, effect, (), 1, learner, "may", 1 / len(rows)))
     return out
 
 

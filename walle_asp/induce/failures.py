@@ -259,7 +259,7 @@ def _weak(lit: Literal, bias: ModeBias) -> bool:
     return lit.family in ("holds", "absent") and lit.subject.split("(", 1)[0] in bias.weak_fluent_names
 
 
-def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: dict[str, int], bias: ModeBias, roles: ItemRoles = ItemRoles(), maker: bool = False, kind: str | None = None) -> list[tuple[tuple[Literal, ...], int, bool]]:
+def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: dict[str, int], bias: ModeBias, roles: ItemRoles = ItemRoles(), maker: bool = False, kind: str | None = None, kin: frozenset[str] = frozenset()) -> list[tuple[tuple[Literal, ...], int, bool]]:
     """One-literal bodies; where several explain exactly the same few failures (fewer than
     ``decisive_support``) and no success tells them apart by what it used up, their conjunction
     instead: the data cannot tell which one is the cause, and the most specific rule claims
@@ -274,7 +274,11 @@ def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: d
     sword: "not without an iron sword" kept the player from the very drink that would tell). A
     weak fluent (``bias.weak_fluent_names``) is a suspect only where no other literal is: lava,
     collected three times with a sapling and failing once without, was "fails with no sapling,
-    a plant in sight and in reach", which outweighed "fails near a path and water"."""
+    a plant in sight and in reach", which outweighed "fails near a path and water". Where a
+    suspect is missing an item that an action of the same kind on another target was decisively
+    seen to need (``kin``, see :func:`_settled_needs`), the suspects are those alone: lava, failed
+    once without a sapling, a diamond and wood, and collected once with all three, needs the sapling
+    that water was seen to need ten times over (it was "fails with no diamond and no wood")."""
     by_cover: dict[int, list[Literal]] = defaultdict(list)
     for lit in alone:
         by_cover[cover[lit][0]].append(lit)
@@ -285,7 +289,10 @@ def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: d
         if len(group) > 1 and pos.bit_count() < bias.decisive_support and not entailed:
             lacking = [lit for lit in group if lit.family == "lacks"]
             stations = [lit for lit in group if lit.family == "absent" and lit.subject.startswith("near(") and lit.subject[5:-1] in roles.placed] if maker else []
-            if believed:
+            related = [lit for lit in lacking if lit.subject in kin]
+            if related:
+                group = related
+            elif believed:
                 group = stations or [lit for lit in lacking if lit.subject in roles.tools] or [lit for lit in lacking if lit.subject not in roles.spent] or group
             else:
                 group = stations or group
@@ -297,7 +304,26 @@ def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: d
     return out
 
 
-def _enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker=False, kind=None) -> list[tuple[tuple[Literal, ...], int, bool]]:
+KIN_SUPPORT = 2
+"""Failures, each missing one item alone, that settle it as what the action needs (for
+:func:`_settled_needs`): water failed twice without a sapling, each time with everything else a
+success held."""
+
+
+def _settled_needs(found_of: dict, bias: ModeBias) -> dict[str, set[str]]:
+    """Per action, the items its failures are put down to without doubt (one missing item, the
+    only one missing at each of at least KIN_SUPPORT failures, and at no success): what an action
+    of the same kind on another target is first suspected to need where its own few failures
+    cannot tell."""
+    out: dict[str, set[str]] = {}
+    for action, (found, _consumed) in found_of.items():
+        for literals, pos, suspects in found:
+            if not suspects and len(literals) == 1 and literals[0].family == "lacks" and pos.bit_count() >= KIN_SUPPORT:
+                out.setdefault(action, set()).add(literals[0].subject)
+    return out
+
+
+def _enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker=False, kind=None, kin: frozenset[str] = frozenset()) -> list[tuple[tuple[Literal, ...], int, bool]]:
     """Bodies of one and two literals from the mode bias that explain failures of one action."""
     found: list[tuple[tuple[Literal, ...], int, bool]] = []
     lits = candidate_literals(views, [idx[p] for p in fail_pos], bias, items, roles.drifting)
@@ -312,7 +338,7 @@ def _enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items,
         return p >= bias.min_support and p >= min_precision * (p + n)
 
     alone = [lit for lit in lits if precise(*cover[lit])]
-    found.extend(_specific_where_ambiguous(alone, cover, consumed, bias, roles, maker, kind))
+    found.extend(_specific_where_ambiguous(alone, cover, consumed, bias, roles, maker, kind, kin))
     if bias.max_literals >= 2 and ok_mask:
         rest = [lit for lit in lits if lit not in set(alone) and cover[lit][1]]
         rest.sort(key=lambda lit: (-cover[lit][0].bit_count(), lit.sort_key))
@@ -375,13 +401,12 @@ def failure_candidates(
     wanted = set(actions) if actions is not None else None
     out: list[Candidate] = []
     seen_ids: set[str] = set()
-    for action in sorted(by_action):
-        if wanted is not None and action not in wanted:
-            continue
+
+    def bodies(action: str, kin: frozenset[str] = frozenset()) -> tuple[list[tuple[tuple[Literal, ...], int, bool]], dict[str, int]]:
         idx = by_action[action]
         fail_pos = [p for p, i in enumerate(idx) if not transitions[i].success and not transitions[i].stochastic]
         if not fail_pos:
-            continue
+            return [], {}
         fail_mask = sum(1 << p for p in fail_pos)
         ok_mask = sum(1 << p for p, i in enumerate(idx) if transitions[i].success)
         found: list[tuple[tuple[Literal, ...], int, bool]] = []
@@ -397,9 +422,23 @@ def failure_candidates(
                 # a make never seen to succeed: a station missing nearby is as likely as a tool
                 enumerate_bodies = bool(found) and maker
         if enumerate_bodies:
-            found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker, name))
+            found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker, name, kin))
         if name in bias.making_actions:
             found = _without_the_product(found, _argument(action))
+        return found, consumed
+
+    chosen = [a for a in sorted(by_action) if wanted is None or a in wanted]
+    found_of = {action: bodies(action) for action in chosen}
+    settled = _settled_needs(found_of, bias)
+    for action in chosen:
+        kin = frozenset(item for other, items in settled.items() if other != action and other.split("(")[0] == action.split("(")[0] for item in items)
+        if kin and any(suspects for _literals, _pos, suspects in found_of[action][0]):
+            found_of[action] = bodies(action, kin)
+    for action in chosen:
+        found, consumed = found_of[action]
+        if not found:
+            continue
+        name = action.split("(")[0]
         weighed = [(literals, pos, _weight(literals, consumed, roles, suspects, bias.weak_fluent_names, name)) for literals, pos, suspects in found]
         weighed.sort(key=lambda f: (-f[1].bit_count(), f[2], [lit.sort_key for lit in f[0]]))
         argument = _argument(action) if bias.lift else None
