@@ -51,6 +51,11 @@ def _item(effect: str) -> str:
     return effect.split("(", 1)[1].rsplit(",", 1)[0]
 
 
+def _amount(effect: str) -> int:
+    """The N of ``gained(I,N)`` or ``lost(I,N)``."""
+    return int(effect[:-1].rpartition(",")[2])
+
+
 def _effect_slug(effect: str) -> str:
     kind, _, rest = effect.partition("(")
     verb = {"gained": "gains", "lost": "loses", "becomes": "makes", "stops": "ends"}[kind]
@@ -125,8 +130,7 @@ def _lone_gains(action, rows, drifting, background, total, passive_rate, learner
     for effect, raw in sorted(counts.items()):
         if raw != 1 or ticked.get(effect, 0) or not effect.startswith("gained(") or _item(effect) not in drifting:
             continue
-        item, k = _item(effect), int(effect[:-1].rpartition(",")[2])
-        if counts.get(f"gained({item},{k + 1})"):
+        if counts.get(f"gained({_item(effect)},{_amount(effect) + 1})"):
             continue  # the larger gain, ticked down in the same step
         elsewhere = (background[effect] - raw) / max(1, total - len(rows))
         if elsewhere == 0 and passive_rate.get(effect, 0.0) == 0:
@@ -175,7 +179,7 @@ def _ticked_gains(counts: Counter, drifting: set[str]) -> Counter:
     out: Counter = Counter()
     for effect in counts:
         if effect.startswith("gained(") and _item(effect) in drifting:
-            item, k = _item(effect), int(effect[:-1].rpartition(",")[2])
+            item, k = _item(effect), _amount(effect)
             if k >= 2:
                 out[effect] = counts.get(f"gained({item},{k - 1})", 0)
     return out
@@ -186,7 +190,7 @@ def _under_cap(effect: str, cap: int | None) -> tuple[Literal, ...]:
     an inventory gains nothing, though no training transition may have been there)."""
     if cap is None or not effect.startswith("gained("):
         return ()
-    amount = int(effect[:-1].rpartition(",")[2])
+    amount = _amount(effect)
     return (Literal("lacks", _item(effect), cap - amount + 1),) if 0 < amount <= cap else ()
 
 

@@ -275,10 +275,10 @@ def _specific_where_ambiguous(alone: Sequence[Literal], cover: dict, consumed: d
     weak fluent (``bias.weak_fluent_names``) is a suspect only where no other literal is: lava,
     collected three times with a sapling and failing once without, was "fails with no sapling,
     a plant in sight and in reach", which outweighed "fails near a path and water". Where a
-    suspect is missing an item that an action of the same kind on another target was decisively
-    seen to need (``kin``, see :func:`_settled_needs`), the suspects are those alone: lava, failed
+    suspect is missing an item that an action of the same kind on another target was seen to need
+    without doubt (``kin``, see :func:`_settled_needs`), the suspects are those alone: lava, failed
     once without a sapling, a diamond and wood, and collected once with all three, needs the sapling
-    that water was seen to need ten times over (it was "fails with no diamond and no wood")."""
+    that water failed twice for, lacking nothing else (it was "fails with no diamond and no wood")."""
     by_cover: dict[int, list[Literal]] = defaultdict(list)
     for lit in alone:
         by_cover[cover[lit][0]].append(lit)
@@ -310,7 +310,7 @@ KIN_SUPPORT = 2
 success held."""
 
 
-def _settled_needs(found_of: dict, bias: ModeBias) -> dict[str, set[str]]:
+def _settled_needs(found_of: dict) -> dict[str, set[str]]:
     """Per action, the items its failures are put down to without doubt (one missing item, the
     only one missing at each of at least KIN_SUPPORT failures, and at no success): what an action
     of the same kind on another target is first suspected to need where its own few failures
@@ -429,7 +429,7 @@ def failure_candidates(
 
     chosen = [a for a in sorted(by_action) if wanted is None or a in wanted]
     found_of = {action: bodies(action) for action in chosen}
-    settled = _settled_needs(found_of, bias)
+    settled = _settled_needs(found_of)
     for action in chosen:
         kin = frozenset(item for other, items in settled.items() if other != action and other.split("(")[0] == action.split("(")[0] for item in items)
         if kin and any(suspects for _literals, _pos, suspects in found_of[action][0]):
