@@ -51,3 +51,27 @@ def test_a_world_row_reports_issue_3s_bar():
     assert row["records"] > 0 and row["same_bytes"]
     assert row["accuracy_deterministic"] == 1.0, row
     assert row["at_bar"] == (row["accuracy"] >= 0.97 and set(row["both_ways"]) == {"collect", "place", "make"})
+
+
+def test_the_survival_benchmark_names_the_skill_a_vital_fell_to_zero_in():
+    bench = _load("explore_survival")
+    from walle_asp.records import Transition
+
+    def t(i, before, action, after):
+        return Transition(id=f"t{i}", before=before, action=action, success=True, after=after)
+
+    records = [
+        t(1, ["has(food,1)", "has(drink,2)", "has(energy,3)"], "collect(tree)", ["has(food,1)", "has(drink,2)", "has(energy,3)", "has(wood,1)"]),
+        t(2, ["has(food,1)", "has(energy,3)"], "drink(water)", ["has(food,1)", "has(drink,1)", "has(energy,3)"]),
+        t(3, ["has(food,1)", "has(drink,1)", "has(energy,3)"], "shelter", ["has(drink,1)", "has(energy,3)"]),
+    ]
+    assert bench.ran_out(records) == {"drink": "walk", "food": "shelter"}
+    assert bench.ran_out(records[:1]) == {}
+
+
+def test_a_survival_row_counts_the_steps_each_episode_reached():
+    bench = _load("explore_survival")
+    row = bench.measure("default", 0, 2, 120)
+    assert len(row["reached"]) == 2 and all(0 < r <= 120 for r in row["reached"]), row
+    assert row["share_of_steps"] == round(sum(row["reached"]) / 240, 4)
+    assert 0 <= row["died"] <= 2 and (row["died"] > 0 or row["ran_out"] == {})
