@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib
+import json
 
 import pytest
 
@@ -66,6 +67,17 @@ def test_the_same_arguments_give_the_same_bytes(cli, tmp_path):
     assert steps == sorted(steps) and steps[-1] + records[-1].steps <= 90
     code, _, _ = cli("explore", "--world", "terrain", "--episodes", "1", "--steps", "90", "--seed", "8", "--out", str(second))
     assert first.read_bytes() != second.read_bytes(), "another seed explores differently"
+
+
+def test_explore_reports_the_steps_each_episode_reached_and_the_deaths(cli, tmp_path):
+    out = tmp_path / "s.jsonl"
+    code, text, _ = cli("explore", "--world", "survival", "--episodes", "1", "--steps", "200", "--seed", "1", "--out", str(out), "--json")
+    summary = json.loads(text)
+    assert code == 0 and summary["episodes"] == 1 and summary["died"] == 1, summary
+    (reached,) = summary["steps_reached"]
+    assert reached < 200 and reached >= read_transitions(out)[-1].step, summary
+    code, text, _ = cli("explore", "--world", "terrain", "--episodes", "2", "--steps", "60", "--seed", "7", "--out", str(out))
+    assert code == 0 and "of 60; 0 episode(s) ended in death" in text, text
 
 
 def test_explore_refuses_bad_arguments(cli, tmp_path):

@@ -18,7 +18,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
 
 
-def _summary(transitions) -> dict:
+def _summary(transitions, reached: list[int], died: int) -> dict:
     kinds = Counter()
     for t in transitions:
         kinds[(t.action.split("(", 1)[0], "ok" if t.success else "fail")] += 1
@@ -28,27 +28,35 @@ def _summary(transitions) -> dict:
     return {
         "transitions": len(transitions),
         "stochastic": sum(t.stochastic for t in transitions),
-        "episodes": len({t.episode for t in transitions}),
+        "episodes": len(reached),
+        "steps_reached": reached,
+        "died": died,
         "actions": by_kind,
     }
 
 
 def run(args: argparse.Namespace) -> int:
     from ..errors import BadInputError
-    from ..envs.mars.explore import explore
+    from ..envs.mars.explore import Explorer
     from ..envs.mars.world import load_world
     from ..records import write_transitions
 
     if args.episodes < 1 or args.steps < 1:
         raise BadInputError("--episodes and --steps must be at least 1")
     world = load_world(args.world)
-    transitions = explore(world, episodes=args.episodes, steps=args.steps, seed=args.seed)
+    explorer = Explorer(world, seed=args.seed, steps=args.steps)
+    reached, died = [], 0
+    for _ in explorer.episodes(args.episodes):
+        reached.append(explorer.env.step_count)
+        died += explorer.env.player.inventory["health"] <= 0
+    transitions = explorer.transitions
     write_transitions(args.out, transitions)
-    summary = {"world": world.name, "out": args.out, **_summary(transitions)}
+    summary = {"world": world.name, "out": args.out, **_summary(transitions, reached, died)}
     if args.json:
         print(json.dumps(summary, indent=2))
         return 0
     print(f"{summary['transitions']} transitions ({summary['stochastic']} stochastic) in {summary['episodes']} episode(s) of {world.name} -> {args.out}")
+    print(f"  steps reached {' '.join(map(str, reached))} of {args.steps}; {died} episode(s) ended in death")
     for kind, counts in summary["actions"].items():
         print(f"  {kind:8} ok {counts['ok']:4}  fail {counts['fail']:4}")
     return 0
