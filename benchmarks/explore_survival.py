@@ -51,9 +51,9 @@ def ran_out(records: Sequence[Transition]) -> dict[str, str]:
         for vital in VITALS:
             if vital in out:
                 continue
-            if previous_after is not None and (_level(previous_after, vital) or 0) > 0 and _level(t.before, vital) == 0:
+            if previous_after is not None and _level(previous_after, vital) > 0 and _level(t.before, vital) == 0:
                 out[vital] = "walk"
-            elif (_level(t.before, vital) or 0) > 0 and _level(t.after, vital) == 0:
+            elif _level(t.before, vital) > 0 and _level(t.after, vital) == 0:
                 out[vital] = t.action.split("(", 1)[0]
         previous_after = t.after if t.after is not None else previous_after
     return out
@@ -61,16 +61,15 @@ def ran_out(records: Sequence[Transition]) -> dict[str, str]:
 
 def measure(world: str, seed: int, episodes: int, steps: int) -> dict:
     explorer = Explorer(load_world(world), seed=seed, steps=steps)
-    reached, died, causes = [], 0, Counter()
+    causes = Counter()
     for records in explorer.episodes(episodes):
-        reached.append(explorer.env.step_count)
-        if explorer.env.player.inventory["health"] <= 0:
-            died += 1
+        if explorer.episode_ends[-1][1]:
             fell = ran_out(records)
-            for vital, skill in fell.items():
-                causes[f"{vital}:{skill}"] += 1
+            causes.update(f"{vital}:{skill}" for vital, skill in fell.items())
             if not fell:
                 causes["hurt"] += 1
+    reached = [n for n, _ in explorer.episode_ends]
+    died = sum(dead for _, dead in explorer.episode_ends)
     return {
         "world": world,
         "episodes": episodes,

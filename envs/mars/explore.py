@@ -181,6 +181,8 @@ class Explorer:
         # per make done holding its items: the stations near it (see _short_of_a_station)
         self.made_near: set[tuple[str, frozenset[str]]] = set()
         self.transitions: list[Transition] = []
+        # per episode run: the primitive steps it reached, and whether it ended in death
+        self.episode_ends: list[tuple[int, bool]] = []
         self.last = False
         self.can_exist = _can_exist(world)
         self.habitats = _habitats(world)
@@ -219,6 +221,7 @@ class Explorer:
                 self.skills.primitive("noop")  # nothing chosen could move: let time pass
                 self.used += 1
                 idle = 0
+        self.episode_ends.append((self.env.step_count, self.env.player.inventory["health"] <= 0))
         return self.transitions[start:]
 
     def _begin(self, episode: int) -> None:

@@ -45,11 +45,9 @@ def run(args: argparse.Namespace) -> int:
         raise BadInputError("--episodes and --steps must be at least 1")
     world = load_world(args.world)
     explorer = Explorer(world, seed=args.seed, steps=args.steps)
-    reached, died = [], 0
-    for _ in explorer.episodes(args.episodes):
-        reached.append(explorer.env.step_count)
-        died += explorer.env.player.inventory["health"] <= 0
-    transitions = explorer.transitions
+    transitions = explorer.run(args.episodes)
+    reached = [steps for steps, _ in explorer.episode_ends]
+    died = sum(dead for _, dead in explorer.episode_ends)
     write_transitions(args.out, transitions)
     summary = {"world": world.name, "out": args.out, **_summary(transitions, reached, died)}
     if args.json:
