@@ -630,6 +630,28 @@ def test_where_a_cow_quenches_a_thirsty_explorer_eats_one_in_reach():
         assert (step if step == "eat(cow)" else None) == expected, (source.name, step)
 
 
+def test_where_water_feeds_a_hungry_explorer_with_none_to_eat_drinks_it():
+    from test_mars_support import put, stage
+
+    from walle_asp.envs.mars.explore import Explorer
+
+    world = load_world("default")
+    feeding = world.model_copy(update={"drink": {**world.drink, "water": world.drink["water"].model_copy(update={"inc_food_func": 1})}})
+    thirsty = feeding.model_copy(update={"drink": {**world.drink, "water": world.drink["water"].model_copy(update={"inc_food_func": 1, "inc_drink_func": -2})}})
+    harmful = feeding.model_copy(update={"drink": {**world.drink, "water": world.drink["water"].model_copy(update={"inc_food_func": 1, "inc_damage_func": -1})}})
+    for source, drink, expected in ((world, 9, None), (feeding, 9, "drink(water)"), (thirsty, 9, "drink(water)"),
+                                    (thirsty, 4, None), (harmful, 9, None)):
+        explorer = Explorer(source, seed=0, steps=1000)
+        explorer._begin(0)
+        stage(explorer.env, ground="grass", radius=6, vitals=9)
+        put(explorer.env, (2, 0), "water")
+        explorer.scene.reset()
+        explorer.scene.observe(explorer.env)
+        explorer.env.player.inventory["food"], explorer.env.player.inventory["drink"] = 3, drink
+        step = explorer._survival()
+        assert (step if step == "drink(water)" else None) == expected, (source.drink["water"], drink, step)
+
+
 def test_a_thirsty_explorer_tunnels_to_water_seen_behind_stone():
     ex = importlib.import_module("walle_asp.envs.mars.explore")
 

@@ -665,6 +665,9 @@ class Explorer:
             for target in self._food_sources():
                 if _aim(target) in reachable:
                     return self._eat(target)
+            for material in self._feeding_materials(inv["drink"]):
+                if material in reachable and not self._short_for(material):
+                    return self._collect_action(material)
         if self._tired_most():
             return "sleep"  # before a search: out of energy, health drains as it does without food
         if inv["food"] <= LOW:
@@ -787,6 +790,19 @@ class Explorer:
             gain = rule.fixed.get("drink", 0) + (effect.inc_drink_func if effect else 0)
             harm = effect.inc_damage_func if effect else 0
             if gain > 0 and (harm >= 0) != harmful:
+                out.append(material)
+        return sorted(out, key=lambda m: (bool(self.world.collect[m].require), m))
+
+    def _feeding_materials(self, drink: int) -> list[str]:
+        """Materials whose collecting or drinking gives food without harm (in some worlds water
+        feeds), less those that cost drink while drink is at LOW or below."""
+        out = []
+        for material, rule in self.world.collect.items():
+            effect = self.world.drink.get(material)
+            food = rule.fixed.get("food", 0) + (effect.inc_food_func if effect else 0)
+            thirst = rule.fixed.get("drink", 0) + (effect.inc_drink_func if effect else 0)
+            harm = effect.inc_damage_func if effect else 0
+            if food > 0 and harm >= 0 and (thirst >= 0 or drink > LOW):
                 out.append(material)
         return sorted(out, key=lambda m: (bool(self.world.collect[m].require), m))
 
