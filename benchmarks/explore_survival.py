@@ -5,7 +5,9 @@ records nothing more (in the learning battery's worlds the five training episode
 used about 60% of their steps in session 31, and task worlds ended near step 370). For each world:
 the explorer's episodes, the primitive steps each reached, those that ended with health at 0, and in those, each vital
 (food, drink, energy) that fell to 0 and the skill it fell in (``walk``: between two records,
-while the explorer walked unrecorded; ``hurt``: a death with every vital above 0).
+while the explorer walked unrecorded; ``hurt``: a death with every vital above 0). And the cover
+taken for each night's shelter and each sleep: sealed, or why it stayed open (``Skills.covers``):
+in a cover left open zombies come, and a sleeper is hit for 7.
 
     python benchmarks/explore_survival.py [--worlds all|NAME,PATH,draw:START..END,...] [--changes C1;C2;...]
         [--seed 1] [--episodes 5] [--steps 1000] [--jobs 2] [--json]
@@ -68,6 +70,7 @@ def measure(world: str, seed: int, episodes: int, steps: int) -> dict:
             causes.update(f"{vital}:{skill}" for vital, skill in fell.items())
             if not fell:
                 causes["hurt"] += 1
+    covers = Counter(f"{skill}:{how}" for skill, how in explorer.skills.covers)
     reached = [n for n, _ in explorer.episode_ends]
     died = sum(dead for _, dead in explorer.episode_ends)
     return {
@@ -78,7 +81,13 @@ def measure(world: str, seed: int, episodes: int, steps: int) -> dict:
         "share_of_steps": round(sum(reached) / (episodes * steps), 4),
         "died": died,
         "ran_out": dict(sorted(causes.items())),
+        "covers": dict(sorted(covers.items())),
     }
+
+
+def _sealed(covers: dict[str, int], skill: str) -> str:
+    taken = sum(n for k, n in covers.items() if k.startswith(f"{skill}:"))
+    return f"{covers.get(f'{skill}:sealed', 0)}/{taken}"
 
 
 def main(argv=None) -> int:
@@ -93,18 +102,22 @@ def main(argv=None) -> int:
     if a.json:
         print(json.dumps(rows, indent=2))
         return 0
-    print("| world | steps reached | share | died | in the episodes that died: vital fallen to 0, in what skill |")
-    print("|---|---|---:|---:|---|")
+    print("| world | steps reached | share | died | in the episodes that died: vital fallen to 0, in what skill | sealed: shelters, sleeps |")
+    print("|---|---|---:|---:|---|---|")
     for r in rows:
         causes = ", ".join(f"{k} {n}" for k, n in sorted(r["ran_out"].items(), key=lambda kv: (-kv[1], kv[0]))) or "-"
-        print(f"| {Path(r['world']).stem} | {' '.join(map(str, r['reached']))} | {r['share_of_steps']:.2f} | {r['died']} of {r['episodes']} | {causes} |")
-    total = Counter()
+        print(f"| {Path(r['world']).stem} | {' '.join(map(str, r['reached']))} | {r['share_of_steps']:.2f} | {r['died']} of {r['episodes']} | {causes} "
+              f"| {_sealed(r['covers'], 'shelter')}, {_sealed(r['covers'], 'sleep')} |")
+    total, covers = Counter(), Counter()
     for r in rows:
         total.update(r["ran_out"])
+        covers.update(r["covers"])
     episodes = sum(r["episodes"] for r in rows)
     share = sum(sum(r["reached"]) for r in rows) / max(1, sum(r["episodes"] * r["steps"] for r in rows))
     print(f"\n{len(rows)} worlds, {episodes} episodes: {share:.2f} of the steps used, {sum(r['died'] for r in rows)} episodes died; "
           f"fallen to 0 in them: {', '.join(f'{k} {n}' for k, n in total.most_common()) or 'nothing'}")
+    print(f"covers sealed: shelters {_sealed(covers, 'shelter')}, sleeps {_sealed(covers, 'sleep')}; left open: "
+          f"{', '.join(f'{k} {n}' for k, n in covers.most_common() if not k.endswith(':sealed')) or 'none'}")
     return 0
 
 

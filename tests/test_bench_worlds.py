@@ -75,3 +75,10 @@ def test_a_survival_row_counts_the_steps_each_episode_reached():
     assert len(row["reached"]) == 2 and all(0 < r <= 120 for r in row["reached"]), row
     assert row["share_of_steps"] == round(sum(row["reached"]) / 240, 4)
     assert 0 <= row["died"] <= 2 and (row["died"] > 0 or row["ran_out"] == {})
+
+
+def test_the_survival_benchmark_counts_the_covers_sealed_per_skill():
+    bench = _load("explore_survival")
+    covers = {"shelter:sealed": 1, "shelter:no stones": 2, "sleep:sealed": 2, "sleep:stone walked on": 3}
+    assert (bench._sealed(covers, "shelter"), bench._sealed(covers, "sleep")) == ("1/3", "2/5")
+    assert bench._sealed({}, "sleep") == "0/0"

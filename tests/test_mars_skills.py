@@ -496,6 +496,22 @@ def test_no_pocket_is_built_that_the_player_could_not_mine_its_way_out_of():
     assert skills._build_pocket() and skills._sealed()
 
 
+def test_each_cover_taken_is_logged_sealed_or_with_what_kept_it_open():
+    def covers(name="default", skill="sleep", **items):
+        env, skills = _skills(name=name, ground=None if name != "default" else "sand", radius=6, vitals=9)
+        give(env, energy=5, **items)
+        if skill == "shelter":
+            _nightfall(env)
+        skills.scene.observe(env)
+        skills.run(skill, max_steps=80)
+        return skills.covers
+
+    assert covers(skill="shelter") == [("shelter", "no stones")]
+    assert covers(stone=6) == [("sleep", "no way to mine out")]
+    assert covers(stone=6, wood_pickaxe=1) == [("sleep", "sealed")]
+    assert covers("terrain_survival", stone=6, wood_pickaxe=1) == [("sleep", "stone walked on")]
+
+
 def test_a_pocket_uses_what_already_walls_it():
     env, skills = _skills(ground="sand", radius=6, vitals=9)
     for offset in ((-1, -1), (0, -1), (1, -1), (-1, 0)):

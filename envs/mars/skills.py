@@ -121,6 +121,9 @@ class Skills:
         self._steps = 0
         self._reward = 0.0
         self._budget: int | None = None
+        self.covers: list[tuple[str, str]] = []
+        """Per cover taken for a night's shelter or a sleep, over the run: the skill and "sealed",
+        or why it stayed open (see :meth:`_cover_obstacle`)."""
 
     # ------------------------------------------------------------------ episode and state
 
@@ -229,7 +232,7 @@ class Skills:
 
     def _do_sleep(self, _):
         if self.env.player.inventory["energy"] < self.env.world.items["energy"].max:
-            self._take_cover()
+            self._take_cover_noted("sleep")
         before, observation = self._snapshot()  # after the way to cover (a pocket dug gives stone)
         info = self.primitive("sleep")
         accepted = info["outcome"].success
@@ -322,7 +325,7 @@ class Skills:
         before, observation = self._snapshot()
         if not self._is_night():
             return before, observation, "shelter", False, "shelter: it is not night", False
-        self._take_cover()
+        self._take_cover_noted("shelter")
         waited = 0
         inv = self.env.player.inventory
         start = {v: inv[v] for v in ("drink", "food")}
@@ -353,6 +356,28 @@ class Skills:
         alive = not self.env.done or self.env.step_count >= self.env.engine.length
         outcome = "died" if not alive else f"left the open nook for {left_for}" if left_for else "survived the night"
         return before, observation, "shelter", alive and not self.env.player.health <= 0, f"shelter: {outcome}", True
+
+    def _take_cover_noted(self, skill: str) -> None:
+        obstacle = self._cover_obstacle()
+        self._take_cover()
+        self.covers.append((skill, "sealed" if self._sealed() else obstacle))
+
+    def _cover_obstacle(self) -> str:
+        """Before cover is taken, what would keep it open if it is: zombies walk where the player
+        does, so stone that is walked on walls nothing; a pocket of placed stones needs stones
+        held and a way to mine out in the morning; a burrow a site in stone seen nearby."""
+        place = self.env.world.place.get("stone")
+        if "stone" in self.env.world.walkable:
+            return "stone walked on"
+        if self._burrow_site() is not None:
+            return "burrow failed"
+        if place is None or set(place.uses) != {"stone"}:
+            return "no stone to place"
+        if self.env.player.inventory.get("stone", 0) < max(place.uses["stone"], 1):
+            return "no stones"
+        if not self._can_dig_out():
+            return "no way to mine out"
+        return "no pocket" if self._pocket_plan() is None else "pocket failed"
 
     def _take_cover(self) -> None:
         """Dig in where stone allows (:meth:`_burrow`), else build a pocket of placed stones
