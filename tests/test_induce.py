@@ -566,6 +566,21 @@ def test_a_make_is_never_said_to_need_what_it_makes():
     assert "r_make_x_lacks_x_1_lacks_wood_pickaxe_1" in ids(failure_candidates(swords + other, ModeBias(making_actions=())))
 
 
+def test_a_collect_is_never_said_to_need_the_material_it_takes():
+    # w912 (learn seed 1): coal failed, for want of a pickaxe, while little coal was held; every
+    # collect of diamonds came with diamonds had elsewhere: "collect(X) fails with fewer than 3 X" fitted
+    coal = [T(i, ["has(coal,1)", "facing(coal)"], "collect(coal)", False) for i in range(1, 4)]
+    diamonds = [T(5, ["has(diamond,4)", "facing(diamond)"], "collect(diamond)", True, ["has(diamond,4)", "has(wood,1)", "facing(path)"])]
+    iron = [T(6, ["has(coal,4)", "has(wood_pickaxe,1)", "facing(iron)"], "collect(iron)", True, ["has(coal,4)", "has(wood_pickaxe,1)", "has(iron,1)", "facing(path)"])]
+    mined = [T(7, ["has(coal,4)", "has(wood_pickaxe,1)", "facing(coal)"], "collect(coal)", True, ["has(coal,5)", "has(wood_pickaxe,1)", "facing(path)"])]
+    data = coal + diamonds + iron + mined
+    unguarded = ids(failure_candidates(data, ModeBias(gathering_actions=())))
+    assert [i for i in unguarded if "lacks_coal" in i or "lacks_x" in i], unguarded
+    cands = ids(failure_candidates(data))
+    assert "r_collect_coal_lacks_wood_pickaxe_1" in cands, "the failures are still explained"
+    assert not [i for i in cands if "lacks_coal" in i or "lacks_x" in i], cands
+
+
 def test_a_make_failing_where_a_known_station_was_never_put_down_blames_the_station():
     rows = [T(1, ["has(wood,3)", "facing(grass)"], "place(table)", True, ["has(wood,1)", "near(table)", "facing(table)"])]
     rows.append(T(2, ["has(wood,2)", "has(stone,1)", "near(table)"], "make(stone_pickaxe)", True, ["has(wood,1)", "has(stone_pickaxe,1)", "near(table)"]))

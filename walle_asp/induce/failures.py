@@ -370,7 +370,8 @@ def _missing_tools(views, fail_idx, fail_mask, roles: ItemRoles, bias: ModeBias,
 
 
 def _without_the_product(found: list[tuple[tuple[Literal, ...], int, bool]], product: str | None) -> list[tuple[tuple[Literal, ...], int, bool]]:
-    """The bodies for a make of ``product`` that do not blame the want of the product itself: such
+    """The bodies for a make of ``product`` (or a collect of it: ``ModeBias.gathering_actions``)
+    that do not blame the want of the product itself: such
     a make could never give the first one, and every make of a world is reachable (Mars's
     constraints), so the literal only ever fits by chance (w912: "make(X) fails with no X held and
     no skeleton in reach", lifted, held on every make seen). A body found consistent as a whole
@@ -423,7 +424,7 @@ def failure_candidates(
                 enumerate_bodies = bool(found) and maker
         if enumerate_bodies:
             found.extend(_enumerated(views, idx, fail_pos, fail_mask, ok_mask, consumed, bias, items, roles, min_precision, maker, name, kin))
-        if name in bias.making_actions:
+        if name in bias.making_actions + bias.gathering_actions:
             found = _without_the_product(found, _argument(action))
         return found, consumed
 

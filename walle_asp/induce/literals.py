@@ -65,6 +65,11 @@ class ModeBias(BaseModel):
     making_actions: tuple[str, ...] = ("make",)
     """Actions that give the player their argument: no failure body blames the want of the
     argument itself (see failures._without_the_product)."""
+    gathering_actions: tuple[str, ...] = ("collect",)
+    """Actions that take their argument from the map: no failure body blames the want of that
+    material held either. In w912 (learn seed 1) every collect of diamonds came after diamonds
+    were had elsewhere, and a lifted "collect(X) fails with fewer than 3 X" fitted the run and
+    said that every material needs some of itself."""
     movers: tuple[str, ...] = ("cow", "zombie", "skeleton", "arrow")
     """Things that walk or fly in front of the player: a state facing one shows nothing of the
     material in that cell, so a success that ends facing one is no evidence on what the action
