@@ -185,6 +185,7 @@ class Explorer:
         self.episode_ends: list[tuple[int, bool]] = []
         self.last = False
         self.can_exist = _can_exist(world)
+        self.gains = _collect_gains(world)
         self.habitats = _habitats(world)
         # darkness spawns zombies: when they can hurt, the night is waited out in a shelter
         zombie = world.npc_objects.get("zombie")
@@ -784,26 +785,13 @@ class Explorer:
     def _drink_sources(self, harmful: bool = False) -> list[str]:
         """Materials whose collecting or drinking gives drink (those that hurt only if ``harmful``),
         the ones needing nothing first."""
-        out = []
-        for material, rule in self.world.collect.items():
-            effect = self.world.drink.get(material)
-            gain = rule.fixed.get("drink", 0) + (effect.inc_drink_func if effect else 0)
-            harm = effect.inc_damage_func if effect else 0
-            if gain > 0 and (harm >= 0) != harmful:
-                out.append(material)
+        out = [m for m, (drink, _food, harm) in self.gains.items() if drink > 0 and (harm >= 0) != harmful]
         return sorted(out, key=lambda m: (bool(self.world.collect[m].require), m))
 
     def _feeding_materials(self, drink: int) -> list[str]:
         """Materials whose collecting or drinking gives food without harm (in some worlds water
         feeds), less those that cost drink while drink is at LOW or below."""
-        out = []
-        for material, rule in self.world.collect.items():
-            effect = self.world.drink.get(material)
-            food = rule.fixed.get("food", 0) + (effect.inc_food_func if effect else 0)
-            thirst = rule.fixed.get("drink", 0) + (effect.inc_drink_func if effect else 0)
-            harm = effect.inc_damage_func if effect else 0
-            if food > 0 and harm >= 0 and (thirst >= 0 or drink > LOW):
-                out.append(material)
+        out = [m for m, (thirst, food, harm) in self.gains.items() if food > 0 and harm >= 0 and (thirst >= 0 or drink > LOW)]
         return sorted(out, key=lambda m: (bool(self.world.collect[m].require), m))
 
     def _short_for(self, material: str) -> dict[str, int]:
@@ -1318,6 +1306,17 @@ def _aim(target: str) -> str:
 
 def _exploring(action) -> bool:
     return action == EXPLORE or isinstance(action, Seek)
+
+
+def _collect_gains(world: World) -> dict[str, tuple[int, int, int]]:
+    """Per collectable material: the drink, food and health its collecting (or drinking) gives."""
+    out = {}
+    for material, rule in world.collect.items():
+        effect = world.drink.get(material)
+        out[material] = (rule.fixed.get("drink", 0) + (effect.inc_drink_func if effect else 0),
+                         rule.fixed.get("food", 0) + (effect.inc_food_func if effect else 0),
+                         effect.inc_damage_func if effect else 0)
+    return out
 
 
 def _habitats(world: World) -> dict[str, frozenset[str]]:
