@@ -132,6 +132,15 @@ def test_the_one_success_of_a_place_or_make_shows_its_cost():
     assert not effect_candidates(walks + furnace, ModeBias(station_actions=(), making_actions=()))
 
 
+def test_the_one_success_of_a_make_shows_no_cost_of_a_vital():
+    walks = [T(i, ["has(food,5)"], "go_to(tree)", True, ["has(food,4)"]) for i in range(3)]
+    sword = [T(5, ["facing(arrow)", "has(health,6)", "has(iron,1)", "has(wood,1)"], "make(iron_sword)", True, ["has(health,4)", "has(iron_sword,1)"])]
+    rules = {c.rule.id for c in effect_candidates(walks + sword)}
+    assert "r_make_iron_sword_loses_health_2" not in rules, "the arrow in front took the health, not the make"
+    assert {"r_make_iron_sword_loses_iron_1", "r_make_iron_sword_loses_wood_1"} <= rules
+    assert "r_make_iron_sword_loses_health_2" in {c.rule.id for c in effect_candidates(walks + sword, ModeBias(vitals=()))}
+
+
 def test_a_creature_in_front_hides_what_an_action_left_there():
     water = [T(i, ["facing(water)", "has(sapling,1)"], "collect(water)", True, ["facing(lava)", "has(sapling,1)"]) for i in range(6)]
     water.append(T(9, ["facing(water)", "has(sapling,1)"], "collect(water)", True, ["facing(skeleton)", "has(sapling,1)"]))

@@ -106,13 +106,15 @@ def effect_candidates(transitions: Sequence[Transition], bias: ModeBias = ModeBi
 def _lone_costs(action, rows, drifting, bias: ModeBias, learner) -> list[Candidate]:
     """What the one success of a place or a make used up (a furnace placed once, with its four
     iron gone): a cost, certain, as a recipe's is; one success is all a dear recipe may show in
-    five episodes, and without its cost the requirement it entails is never claimed."""
+    five episodes, and without its cost the requirement it entails is never claimed. Never a
+    vital (``ModeBias.vitals``): what an arrow or a zombie takes as the action happens is no cost of
+    it (in ``task``, learn seed 42, an iron sword made facing an arrow was learnt to cost two health)."""
     if len(rows) != 1 or action.split("(", 1)[0] not in bias.station_actions + bias.making_actions:
         return []
     before, after = rows[0]
     out = []
     for effect in sorted(inventory_changes(before, after)):
-        if effect.startswith("lost(") and _item(effect) not in drifting:
+        if effect.startswith("lost(") and _item(effect) not in drifting and _item(effect) not in bias.vitals:
             out.append(_candidate(f"r_{_slug(action)}_{_effect_slug(effect)}", action, effect, (), 1, learner, "effect", size=0))
     return out
 

@@ -70,6 +70,10 @@ class ModeBias(BaseModel):
     material held either. In w912 (learn seed 1) every collect of diamonds came after diamonds
     were had elsewhere, and a lifted "collect(X) fails with fewer than 3 X" fitted the run and
     said that every material needs some of itself."""
+    vitals: tuple[str, ...] = ("health", "food", "drink", "energy")
+    """Quantities the world changes by itself (harm, hunger, thirst, fatigue): the one success of
+    a place or a make shows no cost of them (see effects._lone_costs), though a vital seldom
+    changes during the few walks recorded and so may not show as drifting."""
     movers: tuple[str, ...] = ("cow", "zombie", "skeleton", "arrow")
     """Things that walk or fly in front of the player: a state facing one shows nothing of the
     material in that cell, so a success that ends facing one is no evidence on what the action
