@@ -27,6 +27,23 @@ def test_learn_from_transitions_writes_rules_kg_and_report(cli, tmp_path, write)
     assert code == 0
 
 
+def test_learn_reports_the_rules_no_transition_it_learnt_from_tested(cli, tmp_path, write):
+    rng = random.Random(5)
+    tr = tmp_path / "t.jsonl"
+    write_transitions(tr, [t for e in range(3) for t in episode(rng, e)])
+    lava = "% r_cs_lava_never: lava cannot be collected\nfails(r_cs_lava_never, T) :- occurs(T, collect(lava)).\n"
+    prior = write("prior.lp", "\n".join(r.clause for r in PRIOR.rules) + "\n" + lava)
+    out = tmp_path / "rules.lp"
+    code, stdout, err = cli("learn", "--transitions", tr, "--prior", prior, "--out", out, "--no-progress")
+    assert code == 0, err
+    report = json.loads((tmp_path / "rules.report.json").read_text())
+    assert "r_cs_lava_never" in report["untested"], "no episode collected lava"
+    assert "r_cs_pickaxe_table" not in report["untested"], "it fired on the pickaxes made away from a table"
+    assert "untested: " in stdout and "r_cs_lava_never" in stdout.split("untested: ", 1)[1]
+    code, stdout, _ = cli("learn", "--transitions", tr, "--prior", prior, "--out", tmp_path / "again.lp", "--no-progress", "--json")
+    assert code == 0 and "r_cs_lava_never" in json.loads(stdout)["untested"]
+
+
 def test_learn_a_mars_world_offline(cli, tmp_path):
     out = tmp_path / "task.lp"
     code, stdout, err = cli("learn", "--world", "task", "--episodes", "2", "--steps", "150", "--seed", "1", "--out", out, "--json")

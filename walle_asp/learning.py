@@ -91,7 +91,21 @@ def outputs_for(rules_path: str | Path) -> dict[str, Path]:
     return {"rules": base, "kg": Path(f"{stem}.kg.lp"), "graphml": Path(f"{stem}.graphml"), "report": Path(f"{stem}.report.json"), "transitions": Path(f"{stem}.transitions.jsonl")}
 
 
-def write_outputs(result: AlignmentResult, rules_path: str | Path, *, extra_report: dict | None = None, save_transitions: bool = True) -> dict[str, Path]:
+def untested_rules(result: AlignmentResult) -> list[str]:
+    """The failure and effect rules of the learnt file that fire on no transition it was learnt
+    from: kept on the prior's word alone ("only water can be drunk" where no episode drank anything
+    else), they are the ones fresh episodes may still contradict."""
+    from .consistency import check
+
+    if not result.buffer:
+        return sorted(r.id for r in result.ruleset.rules if r.kind in ("fail", "effect"))
+    report = check([result.ruleset], result.buffer, explain=False)
+    return sorted(r.id for r in report.rules if r.kind in ("fail", "effect") and r.fires == 0)
+
+
+def write_outputs(result: AlignmentResult, rules_path: str | Path, *, extra_report: dict | None = None, save_transitions: bool = True, untested: Sequence[str] | None = None) -> dict[str, Path]:
+    """Write the rule file, the knowledge graph (facts and GraphML), the transitions and the JSON
+    report (per-iteration curve; ``untested``: see :func:`untested_rules`, computed unless given)."""
     paths = outputs_for(rules_path)
     write_ruleset(paths["rules"], result.ruleset)
     kg = build(result.ruleset, result.buffer)
@@ -105,6 +119,7 @@ def write_outputs(result: AlignmentResult, rules_path: str | Path, *, extra_repo
         "final": result.iterations[-1].model_dump() if result.iterations else None,
         "rules_kept": sum(1 for r in result.ruleset.rules if r.kind != "aux"),
         "transitions": len(result.buffer),
+        "untested": list(untested) if untested is not None else untested_rules(result),
         **(extra_report or {}),
     }
     atomic_write_text(paths["report"], json.dumps(report, indent=2) + "\n")

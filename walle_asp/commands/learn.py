@@ -60,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
 
     from ..align import AlignConfig
     from ..induce.literals import ModeBias
-    from ..learning import learn_transitions, learn_world, write_outputs
+    from ..learning import learn_transitions, learn_world, untested_rules, write_outputs
     from ..rulefile import load_rules
 
     from ..records import RuleFileHeader, RuleSet
@@ -91,10 +91,11 @@ def run(args: argparse.Namespace) -> int:
             result = learn_world(args.world, episodes=episodes, seed=args.seed, steps=args.steps, prior=prior, config=config, on_iteration=on_iteration)
         else:
             result = learn_transitions(args.transitions, prior=prior, config=config, on_iteration=on_iteration)
-    paths = write_outputs(result, args.out)
+    untested = untested_rules(result)
+    paths = write_outputs(result, args.out, untested=untested)
     final = result.iterations[-1] if result.iterations else None
     if args.json:
-        print(json.dumps({"rules": str(paths["rules"]), "kg": str(paths["kg"]), "report": str(paths["report"]), "iterations": [i.model_dump() for i in result.iterations]}, indent=2))
+        print(json.dumps({"rules": str(paths["rules"]), "kg": str(paths["kg"]), "report": str(paths["report"]), "iterations": [i.model_dump() for i in result.iterations], "untested": untested}, indent=2))
         return 0
     print(f"wrote {paths['rules']} ({sum(1 for r in result.ruleset.rules if r.kind != 'aux')} rules), {paths['kg']}, {paths['graphml']}, {paths['report']}")
     print("iter  new  cover(new)  accuracy(new)  rules  selected  seconds")
@@ -108,4 +109,6 @@ def run(args: argparse.Namespace) -> int:
             print("learned failure rules:")
             for r in learned:
                 print(f"  {r.id}: {r.gloss}")
+    if untested:
+        print(f"untested: {len(untested)} rule(s) fire on no transition learnt from (kept on the prior's word): {', '.join(untested)}")
     return 0
