@@ -32,7 +32,7 @@ import drawn  # noqa: E402
 from walle_asp.align import cover_rate  # noqa: E402
 from walle_asp.consistency import check  # noqa: E402
 from walle_asp.envs.mars.explore import explore  # noqa: E402
-from walle_asp.learning import default_prior, learn_world  # noqa: E402
+from walle_asp.learning import default_prior, learn_world, untested_rules  # noqa: E402
 
 BAR_ACCURACY = 0.99
 BAR_COVER = 0.95
@@ -66,6 +66,7 @@ def measure(world: str, episodes: int, seed: int, test_seed: int, steps: int, te
         "prior_mispredicted": n,
         "contradicting": [r.id for r in learnt.rules if r.contradicts],
         "rules": sum(1 for r in result.ruleset.rules if r.kind != "aux"),
+        "untested": untested_rules(result),
     }
     row["at_bar"] = at_bar(row)
     return row
@@ -91,6 +92,9 @@ def main(argv=None) -> int:
         cover = "n/a" if r["cover_rate"] is None else f"{r['cover_rate']:.3f}"
         print(f"| {Path(r['world']).stem} | {r['learn_seconds']:.1f} | {r['train_transitions']} / {r['test_transitions']} | {r['accuracy']:.4f} | {r['accuracy_deterministic']:.4f} | {cover} ({r['prior_mispredicted']}) | {', '.join(r['contradicting']) or '-'} | {'yes' if r['at_bar'] else 'no'} |")
     print(f"\nat the bar: {sum(r['at_bar'] for r in rows)} of {len(rows)} worlds (deterministic accuracy >= {BAR_ACCURACY}, cover rate >= {BAR_COVER}, no contradicting rule)")
+    contradicted = [(c, c in r["untested"]) for r in rows for c in r["contradicting"]]
+    if contradicted:
+        print(f"contradicted rules that learn reported untested: {sum(u for _, u in contradicted)} of {len(contradicted)}")
     return 0
 
 
