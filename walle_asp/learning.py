@@ -97,8 +97,6 @@ def untested_rules(result: AlignmentResult) -> list[str]:
     else), they are the ones fresh episodes may still contradict."""
     from .consistency import check
 
-    if not result.buffer:
-        return sorted(r.id for r in result.ruleset.rules if r.kind in ("fail", "effect"))
     report = check([result.ruleset], result.buffer, explain=False)
     return sorted(r.id for r in report.rules if r.kind in ("fail", "effect") and r.fires == 0)
 
