@@ -4,9 +4,10 @@
   proposed again for a while (after three failures, not again this episode).
 * ``walle``: the same planner, with MPC against a world model whose rules are learnt inside the
   run from the agent's own transitions (the first ``learn_episodes`` episodes; their steps count).
-  The model starts as the common-sense prior; after a misprediction, once ``learn_every`` new
-  transitions have gathered (and at the end of each episode), an alignment iteration runs on
-  everything seen so far. When the planner has nothing in reach, WALL-E experiments: it tries an
+  The model starts as the common-sense prior; after a misprediction (an outcome it got wrong, or
+  a success that changed what it did not predict: see ``AgentRun._surprising_effects``), once
+  ``learn_every`` new transitions have gathered (and at the end of each episode), an alignment
+  iteration runs on everything seen so far. When the planner has nothing in reach, WALL-E experiments: it tries an
   action on a reachable material its model predicts nothing about, to learn what it gives (or, once,
   an action again that gave what it is not believed to give, for a second sighting); with
   drink or food at PARCHED and every source of it in reach given up, it does so whatever its
@@ -41,6 +42,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ..align import AlignConfig, Aligner
 from ..errors import EnvError, LLMConfigError
+from ..glosses import chance_of
 from ..kg import KnowledgeGraph, build
 from ..llm.config import LLMConfig
 from ..records import RuleFileHeader, RuleSet, Transition
@@ -419,6 +421,8 @@ class AgentRun:
                 if decision.predicted_ok is not None and decision.predicted_ok != t.success and not t.stochastic:
                     mispredictions += 1
                     mispredicted_since += 1
+                elif decision.predicted_ok and t.success and not t.stochastic and self._surprising_effects(t):
+                    mispredicted_since += 1  # the outcome was right, what it changed was not
                 if mispredicted_since and len(pending) >= self.spec.learn_every:
                     self._learn(pending)
                     pending, mispredicted_since = [], 0
@@ -544,6 +548,33 @@ class AgentRun:
             return False
         judgement = self.model.check(sorted(t.before), t.action)
         return not judgement.ok and any(r.rule in self._prior_ids and r.kind in ("count", "need") for r in judgement.missing)
+
+    def _surprising_effects(self, t: Transition) -> set[str]:
+        """Items whose change in a success the model did not predict: a gain it expects (certain, or
+        possible at a chance of EXPECTED or more, or at none stated) that did not come (drinking
+        water that gives no drink), an expected use of a tool or material that did not
+        come, or one gained or lost that no rule of the model speaks of (a table that took coal).
+        Vitals drift with the steps a skill walks, so only their predicted gains are held to
+        account."""
+        if self.model is None:
+            return set()
+        before, after = Counter(View.of(t.before).counts), Counter(View.of(t.after).counts)
+        certain_gains, certain_losses, spoken_of = set(), set(), set()
+        chances = {r.id: chance_of(r.gloss) for rs in self.model.rulesets for r in rs.rules if r.kind == "may"}
+        for rule, kind, term in self.model.effects(sorted(t.before), t.action):
+            change, _, inner = term.partition("(")
+            if change not in ("gained", "lost") or "," not in inner:
+                continue
+            item = inner.split(",")[0]
+            spoken_of.add(item)
+            chance = 1.0 if kind == "effect" or chances.get(rule) is None else chances[rule]
+            if chance >= EXPECTED:
+                (certain_gains if change == "gained" else certain_losses).add(item)
+        out = {item for item in certain_gains if after[item] <= before[item]}
+        out |= {item for item in certain_losses if after[item] >= before[item] and item not in VITALS}
+        changed = {item for item in set(before) | set(after) if before[item] != after[item]}
+        out |= {item for item in changed - spoken_of if item not in VITALS}
+        return out
 
     def _note_surprise(self, t: Transition, planner) -> None:
         book = getattr(planner, "book", None)
@@ -823,6 +854,8 @@ COUNTED_ON = {"sleep": {"energy"}, "shelter": {"energy"}}
 """What an action is done for by the planner's survival itself, though no rule says it gives it: no
 surprise to confirm (a sleep "confirmed" by day in the open is a zombie's blow of seven)."""
 RETRIED = ("place", "make", "collect", "drink")
+EXPECTED = 0.5
+"""A possible effect at this chance or more is expected of a success (see _surprising_effects)."""
 """Kinds of action an experiment tries again after it has only ever failed."""
 
 
