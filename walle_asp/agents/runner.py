@@ -208,6 +208,8 @@ class AgentRun:
         self.probed: set[str] = set()
         self.succeeded: set[str] = set()
         self.surprises: dict[str, tuple[int, frozenset[str]]] = {}
+        self._chances_of: tuple = (None, {})
+        """(model, rule id -> chance of each possible-effect rule from its gloss), read once a model."""
         """Per action: successes that gave an item the planner does not believe it gives, and those items."""
         self.richest_failure: dict[str, Counter] = {}
         """Per action that never succeeded: the most of each item held at any of its failures."""
@@ -559,8 +561,10 @@ class AgentRun:
         if self.model is None:
             return set()
         before, after = Counter(View.of(t.before).counts), Counter(View.of(t.after).counts)
-        certain_gains, certain_losses, spoken_of = set(), set(), set()
-        chances = {r.id: chance_of(r.gloss) for rs in self.model.rulesets for r in rs.rules if r.kind == "may"}
+        expected_gains, expected_losses, spoken_of = set(), set(), set()
+        if self._chances_of[0] is not self.model:
+            self._chances_of = (self.model, {r.id: chance_of(r.gloss) for rs in self.model.rulesets for r in rs.rules if r.kind == "may"})
+        chances = self._chances_of[1]
         for rule, kind, term in self.model.effects(sorted(t.before), t.action):
             change, _, inner = term.partition("(")
             if change not in ("gained", "lost") or "," not in inner:
@@ -569,9 +573,9 @@ class AgentRun:
             spoken_of.add(item)
             chance = 1.0 if kind == "effect" or chances.get(rule) is None else chances[rule]
             if chance >= EXPECTED:
-                (certain_gains if change == "gained" else certain_losses).add(item)
-        out = {item for item in certain_gains if after[item] <= before[item]}
-        out |= {item for item in certain_losses if after[item] >= before[item] and item not in VITALS}
+                (expected_gains if change == "gained" else expected_losses).add(item)
+        out = {item for item in expected_gains if after[item] <= before[item]}
+        out |= {item for item in expected_losses if after[item] >= before[item] and item not in VITALS}
         changed = {item for item in set(before) | set(after) if before[item] != after[item]}
         out |= {item for item in changed - spoken_of if item not in VITALS}
         return out
