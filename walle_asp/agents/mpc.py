@@ -165,16 +165,7 @@ class MPC:
         return _most(self._changes(sorted(held), action), "lost", item)
 
     def _changes(self, facts: Iterable[str], action: str) -> list[tuple[str, str, str | None, int | None, float, bool]]:
-        """The model's predicted effects of ``action`` read once: (rule id, ``lost``/``gained``/other,
-        item, amount when a number, chance (1 for a certain effect), certain)."""
-        chances = self._chances()
-        out = []
-        for rule, kind, term in self.model.effects(list(facts), action):
-            chance = chances.get(rule, 1.0) if kind == "may" else 1.0
-            change, _, inner = term.partition("(")
-            item, n = inner[:-1].split(",") if change in ("lost", "gained") and inner.count(",") == 1 else (None, "")
-            out.append((rule, change, item, int(n) if n.isdigit() else None, chance, kind == "effect"))
-        return out
+        return predicted_changes(self.model, facts, action, self._chances())
 
     def _tentative(self) -> frozenset[str]:
         """The model's effect rules induced from fewer than SETTLED_SUPPORT successes. Rules not
@@ -190,8 +181,7 @@ class MPC:
         """Each possible-effect rule's chance, from its gloss: a loss seen once in seven successes
         weighs a seventh of it."""
         if self._chance_of[0] is not self.model:
-            table = {r.id: p for rs in self.model.rulesets for r in rs.rules if r.kind == "may" and (p := chance_of(r.gloss)) is not None}
-            self._chance_of = (self.model, table)
+            self._chance_of = (self.model, may_chances(self.model))
         return self._chance_of[1]
 
     def _first_failure(self, facts: list[str], step: Step, unlocked: set[str], blocked: set[str]) -> tuple[str, Judgement] | None:
@@ -219,6 +209,24 @@ def _goal_item(goal: str) -> str | None:
     if goal.startswith("have(") and "," in goal:
         return goal[len("have("):goal.rindex(",")]
     return None
+
+
+def may_chances(model: WorldModel) -> dict[str, float]:
+    """Each possible-effect rule's chance, from its gloss (rules whose gloss states none are left out)."""
+    return {r.id: p for rs in model.rulesets for r in rs.rules if r.kind == "may" and (p := chance_of(r.gloss)) is not None}
+
+
+def predicted_changes(model: WorldModel, facts: Iterable[str], action: str, chances: dict[str, float]) -> list[tuple[str, str, str | None, int | None, float, bool]]:
+    """The model's predicted effects of ``action`` read once: (rule id, ``lost``/``gained``/other,
+    item, amount when a number, chance (1 for a certain effect, or for a possible one whose
+    ``chances`` entry is missing), certain)."""
+    out = []
+    for rule, kind, term in model.effects(list(facts), action):
+        chance = chances.get(rule, 1.0) if kind == "may" else 1.0
+        change, _, inner = term.partition("(")
+        item, n = inner[:-1].split(",") if change in ("lost", "gained") and inner.count(",") == 1 else (None, "")
+        out.append((rule, change, item, int(n) if n.isdigit() else None, chance, kind == "effect"))
+    return out
 
 
 def _most(changes, change: str, item: str) -> float:

@@ -42,13 +42,12 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ..align import AlignConfig, Aligner
 from ..errors import EnvError, LLMConfigError
-from ..glosses import chance_of
 from ..kg import KnowledgeGraph, build
 from ..llm.config import LLMConfig
 from ..records import RuleFileHeader, RuleSet, Transition
 from ..worldmodel import WorldModel
 from .beliefs import RecipeBook
-from .mpc import MPC, VITALS
+from .mpc import MPC, VITALS, may_chances, predicted_changes
 from .planner import DEFAULT_PLACEABLE, EXPLORE, INVENTORY_CAP, Planner, View
 
 log = logging.getLogger(__name__)
@@ -208,9 +207,9 @@ class AgentRun:
         self.probed: set[str] = set()
         self.succeeded: set[str] = set()
         self.surprises: dict[str, tuple[int, frozenset[str]]] = {}
-        self._chances_of: tuple = (None, {})
-        """(model, rule id -> chance of each possible-effect rule from its gloss), read once a model."""
         """Per action: successes that gave an item the planner does not believe it gives, and those items."""
+        self._chances_of: tuple = (None, {})
+        """(model, its possible-effect rules' chances: see mpc.may_chances), read once a model."""
         self.richest_failure: dict[str, Counter] = {}
         """Per action that never succeeded: the most of each item held at any of its failures."""
         self.stock_rounds: Counter = Counter()
@@ -563,15 +562,11 @@ class AgentRun:
         before, after = Counter(View.of(t.before).counts), Counter(View.of(t.after).counts)
         expected_gains, expected_losses, spoken_of = set(), set(), set()
         if self._chances_of[0] is not self.model:
-            self._chances_of = (self.model, {r.id: chance_of(r.gloss) for rs in self.model.rulesets for r in rs.rules if r.kind == "may"})
-        chances = self._chances_of[1]
-        for rule, kind, term in self.model.effects(sorted(t.before), t.action):
-            change, _, inner = term.partition("(")
-            if change not in ("gained", "lost") or "," not in inner:
+            self._chances_of = (self.model, may_chances(self.model))
+        for _rule, change, item, _n, chance, _certain in predicted_changes(self.model, sorted(t.before), t.action, self._chances_of[1]):
+            if item is None:
                 continue
-            item = inner.split(",")[0]
             spoken_of.add(item)
-            chance = 1.0 if kind == "effect" or chances.get(rule) is None else chances[rule]
             if chance >= EXPECTED:
                 (expected_gains if change == "gained" else expected_losses).add(item)
         out = {item for item in expected_gains if after[item] <= before[item]}
@@ -858,9 +853,9 @@ COUNTED_ON = {"sleep": {"energy"}, "shelter": {"energy"}}
 """What an action is done for by the planner's survival itself, though no rule says it gives it: no
 surprise to confirm (a sleep "confirmed" by day in the open is a zombie's blow of seven)."""
 RETRIED = ("place", "make", "collect", "drink")
+"""Kinds of action an experiment tries again after it has only ever failed."""
 EXPECTED = 0.5
 """A possible effect at this chance or more is expected of a success (see _surprising_effects)."""
-"""Kinds of action an experiment tries again after it has only ever failed."""
 
 
 def _argument(action: str) -> str | None:
