@@ -117,6 +117,9 @@ class Planner:
     planned for without the one station among several the planner sees no way to."""
     dusk: bool = False
     """Set by the agent's loop: night falls within a few steps."""
+    biters: frozenset[str] = frozenset()
+    """Creature kinds other than zombies and skeletons that the agent has seen cost health: fought
+    like them, in view and reachable, while health is below full (set by the agent's loop)."""
     _reach_only: bool = field(default=False, init=False, repr=False)
 
     def observe(self, action: str, success: bool, gained: Iterable[str]) -> None:
@@ -185,7 +188,7 @@ class Planner:
         return out
 
     def _survival(self, view: View) -> Step | None:
-        enemies = ("zombie", "skeleton") + (CREATURES if self._hurt else ())
+        enemies = ("zombie", "skeleton") + (CREATURES if self._hurt else tuple(sorted(self.biters)))
         for enemy in enemies:
             action = f"attack({enemy})"
             if view.has(f"sees({enemy})") and view.count("health") < 9 and action not in self._blocked and action not in self.book.impossible:

@@ -48,6 +48,7 @@ from ..records import RuleFileHeader, RuleSet, Transition
 from ..worldmodel import WorldModel
 from .beliefs import RecipeBook
 from .mpc import MPC, VITALS, may_chances, predicted_changes
+from .planner import CREATURES as PLANNER_CREATURES
 from .planner import DEFAULT_PLACEABLE, EXPLORE, INVENTORY_CAP, Planner, View
 
 log = logging.getLogger(__name__)
@@ -204,6 +205,8 @@ class AgentRun:
         self.kg: KnowledgeGraph | None = None
         self._rebuild([])
         self.tried: set[str] = set()
+        self.biters: set[str] = set()
+        """Creature kinds seen to cost health (see :meth:`_note_bite`)."""
         self.probed: set[str] = set()
         self.succeeded: set[str] = set()
         self.surprises: dict[str, tuple[int, frozenset[str]]] = {}
@@ -364,6 +367,10 @@ class AgentRun:
             probe = retry is None and curious and isinstance(planner, Planner)
             if probe:
                 retry = self._belief_probe(facts, planner)
+            if health < last_health and self.aligner is not None:
+                self._note_bite()
+            if isinstance(planner, Planner):
+                planner.biters = frozenset(self.biters)
             decision = mpc.decide(facts, self.env.engine.unlocked, blocked, hurt=health < last_health)
             if retry is not None and not decision.goal.startswith("survive"):
                 self._take_trial(retry, facts, probe)
@@ -522,6 +529,24 @@ class AgentRun:
             if not was_walkable:
                 walkable.discard(here)
             avoid.add(here)
+
+    def _note_bite(self) -> None:
+        """Health fell since the last decision: a creature next to the player, other than a zombie
+        or a skeleton, is kept as one that bites when nothing else that hurts was near (no zombie,
+        skeleton or arrow within two cells, no vital at 0): in ``survival_task`` cows bite, and a
+        player fighting back only right after a bite walked on among them and died of it."""
+        player = self.env.player
+        if any(player.inventory[v] <= 0 for v in VITALS if v != "health"):
+            return
+        px, py = int(player.pos[0]), int(player.pos[1])
+        near: dict[str, int] = {}
+        for obj in self.env.engine.world.objects:
+            if obj is not player:
+                d = abs(int(obj.pos[0]) - px) + abs(int(obj.pos[1]) - py)
+                near[obj.semantic_kind] = min(d, near.get(obj.semantic_kind, d))
+        if any(near.get(kind, 3) <= 2 for kind in ("zombie", "skeleton", "arrow")):
+            return
+        self.biters.update(kind for kind, d in near.items() if d == 1 and kind in PLANNER_CREATURES)
 
     def _hurt_from_outside(self) -> bool:
         """Something else may have cost the health of a step: a vital at 0 or a creature (or an
