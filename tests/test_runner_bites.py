@@ -13,7 +13,8 @@ from walle_asp.agents.runner import AgentRun, AgentSpec
 def _at(run: AgentRun, creatures: dict[str, tuple[int, int]], **inventory: int) -> None:
     player = SimpleNamespace(pos=(10, 10), inventory={"food": 5, "drink": 5, "energy": 5, "health": 6, **inventory})
     objects = [player] + [SimpleNamespace(pos=pos, semantic_kind=kind.rstrip("0123456789")) for kind, pos in creatures.items()]
-    run.env = SimpleNamespace(player=player, engine=SimpleNamespace(world=SimpleNamespace(objects=objects)))
+    run.env = run.skills.env = SimpleNamespace(player=player, engine=SimpleNamespace(world=SimpleNamespace(objects=objects)))
+    run.scene.pos = player.pos
 
 
 def test_a_cow_next_to_the_player_when_health_fell_is_kept_as_a_biter():

@@ -543,7 +543,7 @@ class Skills:
                     todo.append(following)
         return None
 
-    def _within(self, kind: str, radius: int) -> bool:
+    def within(self, kind: str, radius: int) -> bool:
         """A creature of ``kind`` at most ``radius`` steps from the player."""
         px, py = self.scene.pos
         return any(
@@ -553,7 +553,7 @@ class Skills:
 
     def _creatures_near(self, radius: int = 4) -> bool:
         """Zombies linger after a night: wait for them to thin out before leaving a shelter."""
-        return self._within("zombie", radius)
+        return self.within("zombie", radius)
 
     def _is_night(self) -> bool:
         return self.env.engine.daylight < state_facts.NIGHT_BELOW
@@ -821,7 +821,7 @@ class Skills:
         health = self.env.player.health
         while True:
             if self.stop_when_hurt and self.env.player.health <= health - UNDER_ATTACK:
-                if not (target in CREATURES and self._within(target, FIGHT_RANGE)):
+                if not (target in CREATURES and self.within(target, FIGHT_RANGE)):
                     return _Nav(False, f"under attack after {used} moves", True)
                 health = self.env.player.health
             if state_facts.facing_of(self.env) == target and not (open_only and self.scene.shuts_in(self.scene.front())):

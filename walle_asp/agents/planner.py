@@ -16,7 +16,7 @@ only ranks goals.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence, Set
 from dataclasses import dataclass, field
 
 from ..envs.mars.world import PLACEABLE
@@ -117,7 +117,7 @@ class Planner:
     planned for without the one station among several the planner sees no way to."""
     dusk: bool = False
     """Set by the agent's loop: night falls within a few steps."""
-    biters: frozenset[str] = frozenset()
+    biters: Set[str] = frozenset()
     """Creature kinds other than zombies and skeletons that the agent has seen cost health: fought
     like them, in view and reachable, while health is below full (set by the agent's loop)."""
     _reach_only: bool = field(default=False, init=False, repr=False)

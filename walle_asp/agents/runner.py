@@ -48,8 +48,7 @@ from ..records import RuleFileHeader, RuleSet, Transition
 from ..worldmodel import WorldModel
 from .beliefs import RecipeBook
 from .mpc import MPC, VITALS, may_chances, predicted_changes
-from .planner import CREATURES as PLANNER_CREATURES
-from .planner import DEFAULT_PLACEABLE, EXPLORE, INVENTORY_CAP, Planner, View
+from .planner import CREATURES as PLANNER_CREATURES, DEFAULT_PLACEABLE, EXPLORE, INVENTORY_CAP, Planner, View
 
 log = logging.getLogger(__name__)
 
@@ -338,6 +337,8 @@ class AgentRun:
         facts = self.skills.begin_episode(seed, index)
         self.stock_since = dict.fromkeys(self.stock_since, 0)  # step counts start again
         planner = self._proposer()
+        if isinstance(planner, Planner):
+            planner.biters = self.biters  # the run's, as it grows
         if self.model is not None and self.spec.knowledge_in == "model":
             planner.judge = lambda facts, action: self.model.check(sorted(facts), action).ok
             if self.kg is not None:
@@ -369,8 +370,6 @@ class AgentRun:
                 retry = self._belief_probe(facts, planner)
             if health < last_health and self.aligner is not None:
                 self._note_bite()
-            if isinstance(planner, Planner):
-                planner.biters = frozenset(self.biters)
             decision = mpc.decide(facts, self.env.engine.unlocked, blocked, hurt=health < last_health)
             if retry is not None and not decision.goal.startswith("survive"):
                 self._take_trial(retry, facts, probe)
@@ -535,18 +534,11 @@ class AgentRun:
         or a skeleton, is kept as one that bites when nothing else that hurts was near (no zombie,
         skeleton or arrow within two cells, no vital at 0): in ``survival_task`` cows bite, and a
         player fighting back only right after a bite walked on among them and died of it."""
-        player = self.env.player
-        if any(player.inventory[v] <= 0 for v in VITALS if v != "health"):
+        if any(self.env.player.inventory[v] <= 0 for v in VITALS if v != "health"):
             return
-        px, py = int(player.pos[0]), int(player.pos[1])
-        near: dict[str, int] = {}
-        for obj in self.env.engine.world.objects:
-            if obj is not player:
-                d = abs(int(obj.pos[0]) - px) + abs(int(obj.pos[1]) - py)
-                near[obj.semantic_kind] = min(d, near.get(obj.semantic_kind, d))
-        if any(near.get(kind, 3) <= 2 for kind in ("zombie", "skeleton", "arrow")):
+        if any(self.skills.within(kind, 2) for kind in ("zombie", "skeleton", "arrow")):
             return
-        self.biters.update(kind for kind, d in near.items() if d == 1 and kind in PLANNER_CREATURES)
+        self.biters.update(kind for kind in PLANNER_CREATURES if self.skills.within(kind, 1))
 
     def _hurt_from_outside(self) -> bool:
         """Something else may have cost the health of a step: a vital at 0 or a creature (or an
