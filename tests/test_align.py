@@ -349,3 +349,48 @@ def test_a_station_one_make_was_seen_to_go_without_is_dropped_for_the_makes_alik
     assert "r_cs_sword_furnace" in {r.id for r in align([made + [poor, held]], IRON_PRIOR, AlignConfig()).ruleset.rules}
     apart = AlignConfig(bias=ModeBias(alike_makes=()))
     assert "r_cs_sword_furnace" in {r.id for r in align([made + [poor]], IRON_PRIOR, apart).ruleset.rules}
+
+
+def test_a_prior_requirement_with_no_failure_of_its_own_gives_way_to_a_learnt_one():
+    # w3606: iron is collected with a wood pickaxe. Every failure of the prior's "it needs a stone
+    # pickaxe" also lacked the wood pickaxe, and a fresh episode collected iron without a stone one
+    from walle_asp.align import _displaced
+
+    prior = gate_text("""
+% r_cs_iron_stone_pickaxe: collecting iron needs a stone pickaxe
+fails(r_cs_iron_stone_pickaxe,T) :- occurs(T,collect(iron)), count(T,stone_pickaxe,N), N < 1.
+% r_cs_stone_wood_pickaxe: collecting stone needs a wood pickaxe
+fails(r_cs_stone_wood_pickaxe,T) :- occurs(T,collect(stone)), count(T,wood_pickaxe,N), N < 1.
+""", "prior.lp")
+    learnt = gate_text("""
+% r_collect_iron_lacks_wood_pickaxe_1: collecting iron fails with fewer than 1 wood_pickaxe
+fails(r_collect_iron_lacks_wood_pickaxe_1,T) :- occurs(T,collect(iron)), count(T,wood_pickaxe,N), N < 1.
+""", "learnt.lp")
+    rules = list(prior.rules) + list(learnt.rules)
+    seen = [
+        Transition(id="t1", before=["facing(iron)"], action="collect(iron)", success=False),
+        Transition(id="t2", before=["facing(iron)", "has(stone_pickaxe,1)"], action="collect(iron)", success=False),
+        Transition(id="t3", before=["facing(iron)", "has(stone_pickaxe,1)", "has(wood_pickaxe,1)"], action="collect(iron)", success=True, after=["has(iron,1)"]),
+        Transition(id="t4", before=["facing(stone)"], action="collect(stone)", success=False),
+    ]
+    assert _displaced(prior, rules, seen) == {"r_cs_iron_stone_pickaxe"}, "its one failure, t1, also lacked the wood pickaxe"
+    assert _displaced(prior, list(prior.rules), seen) == set(), "no learnt requirement of collect(iron): nothing gives way"
+    own = seen + [Transition(id="t5", before=["facing(iron)", "has(wood_pickaxe,1)"], action="collect(iron)", success=False)]
+    assert _displaced(prior, rules, own) == set(), "t5 failed with the wood pickaxe and no stone one: the prior's rule holds it"
+
+
+def test_the_aligner_drops_a_displaced_prior_requirement():
+    prior = gate_text("""
+% r_cs_iron_stone_pickaxe: collecting iron needs a stone pickaxe
+fails(r_cs_iron_stone_pickaxe,T) :- occurs(T,collect(iron)), count(T,stone_pickaxe,N), N < 1.
+""", "prior.lp")
+    seen = [
+        Transition(id="t1", before=["facing(iron)"], action="collect(iron)", success=False),
+        Transition(id="t2", before=["facing(iron)", "has(stone_pickaxe,1)"], action="collect(iron)", success=False),
+        Transition(id="t3", before=["facing(iron)", "has(stone_pickaxe,1)", "has(wood_pickaxe,1)"], action="collect(iron)", success=True, after=["has(iron,1)"]),
+    ]
+    aligner = Aligner(prior, AlignConfig(learn_effects=False))
+    aligner.step(seen)
+    ids = {r.id for r in aligner.model.rules}
+    assert "r_cs_iron_stone_pickaxe" not in ids, f"kept beside the learnt requirement: {sorted(ids)}"
+    assert any("wood_pickaxe" in r.clause and "collect(iron)" in r.clause for r in aligner.model.rules), sorted(ids)

@@ -11,7 +11,8 @@ Each iteration, as in WALL-E:
 5. propose candidates for the actions involved (the symbolic inducer; an LLM through litellm);
 6. gate every candidate, check each against every transition (clingo), select the fewest that
    cover the most mispredictions under the budget (clingo optimisation, proven when it can be);
-7. new model = surviving prior rules + selected failure rules + consistent effect rules.
+7. new model = surviving prior rules + selected failure rules + consistent effect rules, less
+   the prior's item requirements of an action that a learnt one displaced (``_displaced``).
 
 The loop never reads a world's ground truth: it sees transitions and the prior, nothing else.
 """
@@ -302,6 +303,27 @@ def _without_redundant(rules: list[Rule], selected: Sequence[Rule], buffer: Sequ
     return [r for r in rules if r.id in keep]
 
 
+def _displaced(prior: RuleSet, rules: Sequence[Rule], buffer: Sequence[Transition]) -> set[str]:
+    """Ids of the prior's item requirements of an action (``count(T,I,N), N < K``) that no failure
+    holds on its own (every failure it fires on another rule explains too) once a learnt item
+    requirement of the same action stands beside them: a recipe that changed is one requirement
+    put in place of another, and the old one kept on no ground of its own would forbid what the
+    world allows (w3606: iron is collected with a wood pickaxe; every failure of "it needs a stone
+    pickaxe" also lacked the wood pickaxe, and a fresh episode collected iron without one)."""
+    prior_ids = {r.id for r in prior.rules}
+    learnt = {m["action"] for r in rules if r.id not in prior_ids and (m := _NEEDS.match(r.clause))}
+    old = [r for r in rules if r.id in prior_ids and (m := _NEEDS.match(r.clause)) and m["action"] in learnt]
+    if not old:
+        return set()
+    fires = fire_table(RuleSet(rules=tuple(rules)), buffer).fires
+    out: set[str] = set()
+    for rule in old:
+        others = set().union(*(f for rid, f in fires.items() if rid != rule.id and rid not in out))
+        if fires.get(rule.id, frozenset()) <= others:
+            out.add(rule.id)
+    return out
+
+
 def _effect_key(rule: Rule) -> tuple[str, str] | None:
     match = _EFFECT_KEY.match(rule.clause)
     return (match["action"], match["effect"]) if match else None
@@ -446,6 +468,10 @@ class Aligner:
             entailed = [(need, cost) for need, cost in entailed if need.id not in refuted]
             rules += [need for need, _ in entailed]
             rules = _without_redundant(rules, selected_rules, buffer, {p.rule.id: p.size for p in valid})
+        displaced = _displaced(self.prior, rules, buffer)
+        if displaced:
+            rules = [r for r in rules if r.id not in displaced]
+            survivors = [r for r in survivors if r.id not in displaced]
         final_report = check([self._ruleset(rules)], buffer, explain=False)
         wrong = {r.id for r in final_report.rules if (r.contradicts or r.refuted) and r.kind in ("effect", "may")}
         wrong |= {need.id for need, cost in entailed if cost in wrong}  # a requirement goes with its refuted cost
