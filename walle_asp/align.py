@@ -315,7 +315,7 @@ def _displaced(prior: RuleSet, rules: Sequence[Rule], buffer: Sequence[Transitio
     old = [r for r in rules if r.id in prior_ids and (m := _NEEDS.match(r.clause)) and m["action"] in learnt]
     if not old:
         return set()
-    fires = fire_table(RuleSet(rules=tuple(rules)), buffer).fires
+    fires = fire_table(RuleSet(rules=tuple(rules)), [t for t in buffer if t.action in learnt]).fires  # no other transition bears on them
     out: set[str] = set()
     for rule in old:
         others = set().union(*(f for rid, f in fires.items() if rid != rule.id and rid not in out))
