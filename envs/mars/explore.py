@@ -350,14 +350,19 @@ class Explorer:
                 break
         else:
             return
-        for _ in range(WANDER_STEPS):
+        self._move_on((direction,) * WANDER_STEPS)
+
+    def _move_on(self, moves) -> None:
+        """Unrecorded moves, stopped by a move that is not safe, one that leaves the player where
+        it stood, or the budget."""
+        for direction in moves:
             if self.env.done or self.left() <= RESERVE or not self._safe_move(direction):
-                break
+                return
             start = self.scene.pos
             self.skills.primitive(f"move_{direction}")
             self.used += 1
             if self.scene.pos == start:
-                break
+                return
 
     def _walk(self, moves: tuple[str, ...]) -> None:
         """Unrecorded moves, stopped by a move that is not safe or by the budget."""
@@ -512,14 +517,7 @@ class Explorer:
                 ranked = self._ahead(frontier)
             cell = self.rng.choice(ranked[:3])
             self.frontier_goal = (seek, cell)
-        for direction in (self.scene.path_to(cell) or ())[:FRONTIER_STEPS]:
-            if self.env.done or self.left() <= RESERVE or not self._safe_move(direction):
-                break
-            start = self.scene.pos
-            self.skills.primitive(f"move_{direction}")
-            self.used += 1
-            if self.scene.pos == start:
-                break
+        self._move_on((self.scene.path_to(cell) or ())[:FRONTIER_STEPS])
 
     def _blocker(self) -> str | None:
         """A creature next to the player that can be killed without harm, when no edge of the
