@@ -226,8 +226,20 @@ def test_a_cost_that_takes_all_when_fewer_are_held_gets_two_chance_rules():
     assert rules["r_attack_skeleton_may_cost_food_6_at_most"].clause.endswith("lost(food,6)) :- occurs(T,attack(skeleton)), count(T,food,N), N >= 6, not failed(T).")
     assert "uses 6 food, all of it when fewer are held (observed after 100% of successes)" in rules["r_attack_skeleton_may_cost_food_6_all_below"].gloss
     gate_text("\n".join(r.clause for r in rules.values()) + "\n")
-    # one full loss is not enough
-    assert not [c for c in effect_candidates(kills[:2]) if "_may_cost_" in c.rule.id]
+    # one loss alone is not enough, nor one beside a loss of the last one held (a vital drifts)
+    assert not [c for c in effect_candidates(kills[:1]) if "_may_cost_" in c.rule.id]
+    drained = [kills[0], T(4, ["has(food,1)", "has(health,9)"], "attack(skeleton)", True, ["has(health,9)"])]
+    assert not [c for c in effect_candidates(drained) if "_may_cost_" in c.rule.id]
+
+
+def test_losses_of_all_that_was_held_count_toward_a_capped_cost():
+    kills = [
+        T(1, ["has(food,4)", "has(health,9)"], "attack(skeleton)", True, ["has(health,9)"]),
+        T(2, ["has(food,6)", "has(health,9)"], "attack(skeleton)", True, ["has(health,9)"]),
+    ]
+    rules = {c.rule.id: c.rule for c in effect_candidates(kills) if "_may_cost_" in c.rule.id}
+    assert set(rules) == {"r_attack_skeleton_may_cost_food_6_at_most", "r_attack_skeleton_may_cost_food_6_all_below"}
+    assert "uses 6 food, all of it when fewer are held (observed after 100% of successes)" in rules["r_attack_skeleton_may_cost_food_6_at_most"].gloss
 
 
 def test_an_action_never_seen_to_work_is_condemned_only_once_every_tool_was_held_at_a_failure():

@@ -411,6 +411,20 @@ effect(r_zombie_fight_hurts,T,lost(health,3)) :- occurs(T,attack(zombie)), not f
     assert mpc.harm(facts, "attack(zombie)", "survive: defend") is None, "the zombie hits whatever is done"
 
 
+class Defending(Scripted):
+    def propose(self, facts, unlocked, blocked=frozenset(), hurt=False):
+        step = super().propose(facts, unlocked, blocked, hurt)
+        return Step(step.action, step.cost, "survive: defend") if step and step.action.startswith("attack(") else step
+
+
+def test_a_fight_to_defend_is_turned_down_for_the_food_it_costs():
+    assert _mpc([]).harm(FACTS, "attack(skeleton)", "survive: defend") == "6 food"
+    mpc = MPC(Defending(["attack(skeleton)", "noop"]), WorldModel([gate_text(RULES, "r.lp")]), rounds=3, lookahead=1)
+    decision = mpc.decide(FACTS, set(), set())
+    assert decision.action == "noop"
+    assert decision.feedback == ["attack(skeleton) is predicted to cost 6 food"]
+
+
 def test_an_action_seen_once_to_give_what_it_is_not_believed_to_give_is_done_once_more():
     from walle_asp.records import Transition
 

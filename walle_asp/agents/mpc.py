@@ -87,17 +87,21 @@ class MPC:
         HARM_HEALTH health or more, or HARM_VITAL or more of another vital that it leaves below
         VITAL_FLOOR; None when the cost is bearable. A night in the shelter, or a sleep, done to
         survive is judged on health alone: the food and drink it costs are the hours passing, which
-        any other choice pays as well. A fight to defend (``survive: defend``) is not judged at
-        all: the health it costs is the attacker's doing, and walking away from a zombie pays it
-        too (turned down as "costs 3 health", a defence left the player to be hit to death)."""
-        if not self.judge_harm or self.model is None or goal.startswith("survive: defend"):
+        any other choice pays as well. A fight to defend (``survive: defend``) is judged on every
+        vital but health: the health it costs is the attacker's doing, and walking away from a
+        zombie pays it too (turned down as "costs 3 health", a defence left the player to be hit
+        to death); the food a fight costs is the fight's own (in ``survival`` a skeleton that
+        never shoots is eaten when attacked, six food a bite, and "defending" against one starved
+        the player)."""
+        if not self.judge_harm or self.model is None:
             return None
         facts = self._as_done(facts, action)
         counts = View.of(facts).counts
         hours_only = goal.startswith("survive:") and action in PASSING_TIME
+        defending = goal.startswith("survive: defend")
         worst: dict[str, float] = {}
         for _rule, change, item, n, chance, _certain in self._changes(facts, action):
-            if hours_only and item != "health":
+            if (hours_only and item != "health") or (defending and item == "health"):
                 continue
             if change == "lost" and item in VITALS and n is not None:
                 worst[item] = max(worst.get(item, 0), chance * n)

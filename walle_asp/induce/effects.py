@@ -238,15 +238,18 @@ def _capped_losses(action, rows, drifting, learner) -> list[Candidate]:
     """A cost of K of an item that takes all of it when fewer are held (killing a skeleton costs
     six food, or whatever food is left): the amounts differ from one success to the next, so no
     exact ``lost(I,N)`` is seen twice. Two chance rules, K when at least K is held, all of it
-    below that, when the largest loss K (at least 2) is seen at least twice and that reading fits
-    most successes (a drifting item may be off by one)."""
+    below that, when the largest loss K (at least 2) is seen at least twice, or once beside losses
+    of all that was held (at least two), and that reading fits most successes (a drifting item may
+    be off by one): two skeletons killed at four food and at six, each leaving none, cost "six
+    food, all of it when fewer are held", and the player that learnt nothing from them fought the
+    next one at eight food and starved."""
     out = []
     items = sorted({i for b, a in rows for i in b.counts if a.counts.get(i, 0) < b.counts[i]})
     for item in items:
         losses = [(b.counts.get(item, 0), b.counts.get(item, 0) - a.counts.get(item, 0)) for b, a in rows]
         k = max(d for _, d in losses)
         tolerance = 1 if item in drifting else 0
-        if k < 2 or sum(1 for _, d in losses if d >= k - tolerance) < MIN_OBSERVED:
+        if k < 2 or sum(1 for held, d in losses if d >= k - tolerance or 2 <= held == d) < MIN_OBSERVED:
             continue
         fits = sum(1 for held, d in losses if held > 0 and abs(d - min(k, held)) <= tolerance)
         freq = fits / len(rows)
