@@ -114,3 +114,41 @@ def test_a_station_placed_for_a_make_leaves_enough_of_what_the_make_needs():
     step = planner.propose(facts + ["has(coal,4)"], set(), set())
     assert step.action == "collect(coal)", "four coal would all go into the table, none left for the pickaxe"
     assert planner.propose(facts + ["has(coal,5)"], set(), set()).action == "place(table)"
+
+
+def test_by_neither_station_the_one_walked_to_is_the_one_that_cannot_be_placed_and_the_other_is_paid_for():
+    planner = _planner()
+    step = planner.propose(READY + AROUND + ["near(grass)"], set(), set())
+    assert step.action == "go_to(table)", ("one wood: no table can be placed by the furnace, four stones of nine can", step)
+    poor = [f for f in READY if not f.startswith("has(stone,")] + ["has(stone,1)", "has(wood,3)"]
+    step = planner.propose([f for f in poor if f != "has(wood,1)"] + AROUND + ["near(grass)"], set(), set())
+    assert step.action == "go_to(furnace)", ("three wood pay for a table by the furnace; one stone is no furnace", step)
+
+
+def test_what_is_walked_to_asks_for_the_same_wood_as_what_is_stood_by():
+    """A furnace by the player, a table far: a table is placed here, for two wood; walked away from
+    the furnace (for the wood), the plan must still ask for three, or it walks back with two and
+    away again (``terrain_survival_task``: a player walked between a far stone and its furnace)."""
+    planner = _planner()
+    poor = [f for f in READY if not f.startswith(("has(wood,", "has(stone,"))] + ["has(wood,2)"]
+    far = planner.propose(poor + AROUND + ["near(grass)"], set(), set())
+    by = planner.propose(poor + AROUND + ["near(grass)", "near(furnace)"], set(), set())
+    assert far.action != "go_to(furnace)" and by.action != "place(table)", (far, by)
+    planner.together = lambda stations: True
+    assert planner.propose(poor + AROUND + ["near(grass)"], set(), set()).action in ("go_to(table)", "go_to(furnace)"), \
+        "stations known to stand together are walked to"
+
+
+def test_the_map_memory_knows_stations_that_stand_within_one_square():
+    from walle_asp.envs.mars.scene import Scene
+
+    scene = Scene((16, 16))
+    code = {m: scene._code_of(m) for m in ("table", "furnace")}
+    scene.seen[:, :] = True
+    scene.material[3, 3] = code["table"]
+    scene.material[5, 4] = code["furnace"]
+    assert scene.together(["table", "furnace"]), "two apart on one axis: one cell between them has both near"
+    scene.material[5, 4] = 0
+    scene.material[6, 3] = code["furnace"]
+    assert not scene.together(["table", "furnace"])
+    assert not scene.together(["table", "iron"]), "no iron seen"

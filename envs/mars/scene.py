@@ -197,6 +197,17 @@ class Scene:
             return np.zeros(self.area, bool)
         return self.seen & (self.material == code)
 
+    def together(self, materials) -> bool:
+        """Some cell of each of ``materials`` seen within two cells (either axis) of one of each
+        other: one place to stand has them all in its 3x3 square (exactly so for two)."""
+        cells = [np.argwhere(self.holding(m)) for m in materials]
+        if any(len(c) == 0 for c in cells):
+            return False
+        return all(
+            bool((np.abs(a[:, None, :] - b[None, :, :]).max(axis=2) <= 2).any())
+            for i, a in enumerate(cells) for b in cells[i + 1:]
+        )
+
     def _code_of(self, target: str) -> int | None:
         if target in CREATURE_KINDS:
             return 100 + CREATURE_KINDS.index(target)

@@ -48,6 +48,7 @@ from walle_asp.records import Transition
 from . import state as state_facts
 from .engine import DIRECTIONS
 from .scene import CREATURE_KINDS, Plan, Scene
+from .watch import CreatureWatch
 from .world import MATERIALS, MAKEABLE, PLACEABLE
 
 log = logging.getLogger(__name__)
@@ -103,12 +104,14 @@ class Skills:
     """Runs high-level actions on ``env`` with map memory ``scene`` and records transitions."""
 
     def __init__(self, env, scene: Scene | None = None, *, run_seed: int = 0, stop_when_hurt: bool = False,
-                 keep_ways_open: bool = False):
+                 keep_ways_open: bool = False, watch: CreatureWatch | None = None):
         """``stop_when_hurt``: navigation gives up when the player loses ``UNDER_ATTACK`` health on
         the way, so that an agent can fight back (a stochastic go_to failure). ``keep_ways_open``:
         navigation to a material ends facing a cell whose change (stone mined where it leaves
         diamond, a table set on path) would not shut the player in, when such a cell is in reach
-        (see :meth:`Scene.plan_open`)."""
+        (see :meth:`Scene.plan_open`). ``watch``: told of every primitive step (what the creatures
+        in view did)."""
+        self.watch = watch
         self.stop_when_hurt = stop_when_hurt
         self.keep_ways_open = keep_ways_open
         self.on_enter: Callable[[str | None, int, int], None] | None = None
@@ -151,7 +154,10 @@ class Skills:
             dx, dy = DIRECTIONS[direction]
             material, obj = self.env.engine.world[(start[0] + dx, start[1] + dy)]
         health = self.env.player.health
+        seen = self.watch.before(self.env) if self.watch is not None else None
         _, reward, _, info = self.env.step(name)
+        if seen is not None:
+            self.watch.after(self.env, seen)
         self._steps += 1
         self._reward += reward
         self.scene.observe(self.env)

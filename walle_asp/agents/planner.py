@@ -120,6 +120,12 @@ class Planner:
     biters: Set[str] = frozenset()
     """Creature kinds other than zombies and skeletons that the agent has seen cost health: fought
     like them, in view and reachable, while health is below full (set by the agent's loop)."""
+    together: Callable[[Sequence[str]], bool] | None = None
+    """The map memory, when there is one: whether stations are known to stand within one 3x3
+    square of each other."""
+    wanderers: Set[str] = frozenset()
+    """Creature kinds seen not to come at the player: never fought to defend (walked away from when
+    they bite: see AgentRun._step_away), only for an achievement (set by the agent's loop)."""
     _reach_only: bool = field(default=False, init=False, repr=False)
 
     def observe(self, action: str, success: bool, gained: Iterable[str]) -> None:
@@ -190,6 +196,8 @@ class Planner:
     def _survival(self, view: View) -> Step | None:
         enemies = ("zombie", "skeleton") + (CREATURES if self._hurt else tuple(sorted(self.biters)))
         for enemy in enemies:
+            if enemy in self.wanderers:
+                continue
             action = f"attack({enemy})"
             if view.has(f"sees({enemy})") and view.count("health") < 9 and action not in self._blocked and action not in self.book.impossible:
                 if view.has(f"facing({enemy})") or view.has(f"reachable({enemy})"):
@@ -322,8 +330,10 @@ class Planner:
         stations = sorted(self.book.nearby.get(action, ()))
         keep = any(view.has(f"near({s})") for s in stations)
         needed = self.book.needed(action)
+        walked_to = self._walked_to(view, stations) if not keep else None
         for station in stations:  # a station to be placed for it uses up what it may need too
-            if not view.has(f"near({station})") and station in PLACEABLE and (keep or not view.has(f"reachable({station})")):
+            if not view.has(f"near({station})") and station in PLACEABLE and (
+                    keep or not view.has(f"reachable({station})") or walked_to not in (None, station)):
                 for item, k in self.book.consumes.get(f"place({station})", {}).items():
                     if item in needed:
                         needed[item] += k
@@ -335,9 +345,9 @@ class Planner:
                 total += step.cost
                 first = first or (step if step.action else None)
         waived = action not in self.probing or len(stations) < 2
-        for station in stations:
+        for station in sorted(stations, key=lambda s: s != walked_to):
             if not view.has(f"near({station})"):
-                step = self._station(view, station, keep, chain, depth)
+                step = self._station(view, station, keep or walked_to not in (None, station), chain, depth)
                 if step is None and not waived:
                     waived = True  # the probe tries the make without it
                     continue
@@ -356,6 +366,24 @@ class Planner:
                     continue
             return None
         return Step(first.action, total, "", first.seek) if first else Step("", total, "")
+
+    def _walked_to(self, view: View, stations: Sequence[str]) -> str | None:
+        """With none of ``stations`` near: the one the plan walks to, where the others are placed
+        unless they are known to stand together (of those in reach, the one whose placing lacks
+        the most of what is held, then the dearest); None for any of them when there is one, or
+        they stand together. Counted where the player
+        stands, the others' costs would be forgotten on the way and remembered on arrival: a
+        player between a far stone and a furnace walked to and fro for wood."""
+        if len(stations) < 2 or (self.together is not None and self.together(stations)):
+            return None
+        in_reach = [s for s in stations if view.has(f"reachable({s})")]
+        if not in_reach:
+            return None
+        def placing(station: str) -> tuple[int, int, str]:
+            cost = self.book.consumes.get(f"place({station})", {})
+            return sum(max(0, k - view.count(item)) for item, k in cost.items()), sum(cost.values()), station
+
+        return max(in_reach, key=placing)
 
     def _station(self, view: View, station: str, keep: bool, chain, depth) -> Step | None:
         """Toward ``station`` in the 3x3 square. ``keep``: another station the action needs is near

@@ -170,6 +170,7 @@ class AgentRun:
         from ..envs.mars.env import MarsEnv
         from ..envs.mars.scene import Beliefs, Scene
         from ..envs.mars.skills import Skills
+        from ..envs.mars.watch import CreatureWatch
         from ..envs.mars.world import load_world
 
         self.spec = spec
@@ -179,7 +180,11 @@ class AgentRun:
         self.seed = seed
         self.env = MarsEnv(self.world)
         self.scene = Scene(self.env.engine.area, beliefs=Beliefs(cautious=True), learn_materials=True)
-        self.skills = Skills(self.env, self.scene, run_seed=seed, stop_when_hurt=True, keep_ways_open=True)
+        self.watch: "CreatureWatch | None" = None
+        """What creatures are seen to do (the scene's knowledge, kept by every agent but the prior)."""
+        if spec.kind != "prior" and "scene" in spec.knowledge:
+            self.watch = CreatureWatch()
+        self.skills = Skills(self.env, self.scene, run_seed=seed, stop_when_hurt=True, keep_ways_open=True, watch=self.watch)
         self.safe_ground: set[str] = set()
         self.entries: dict[str, list[int]] = {}
         """Per ground material: steps onto it, and of those the ones that cost health."""
@@ -339,6 +344,7 @@ class AgentRun:
         planner = self._proposer()
         if isinstance(planner, Planner):
             planner.biters = self.biters  # the run's, as it grows
+            planner.together = self.scene.together
         if self.model is not None and self.spec.knowledge_in == "model":
             planner.judge = lambda facts, action: self.model.check(sorted(facts), action).ok
             if self.kg is not None:
@@ -361,6 +367,7 @@ class AgentRun:
             parched = self._parched(facts, planner, blocked) if can_experiment and isinstance(planner, Planner) else []
             curious = can_experiment and (health >= SAFE_HEALTH or bool(parched))
             if isinstance(planner, Planner):
+                planner.wanderers = self._wanderers()
                 planner.stock = self._stock_for_retries(planner) if curious else {}
                 planner.probing = set(self._to_probe(planner)) if curious else set()
                 planner.dusk = 0 < steps_to_night(now, DUSK) <= DUSK
@@ -382,6 +389,11 @@ class AgentRun:
                 else:  # nothing here left to try: new ground may hold what works
                     decision = replace(decision, action=EXPLORE, goal=f"explore: for {', '.join(parched)}", seek=None, predicted_ok=None)
             last_health = health
+            away = self._step_away(decision.action)
+            if away is not None:
+                self.skills.primitive(f"move_{away}")
+                facts = self.skills.state()
+                continue
             predicted_failures += len(decision.feedback)
             action = decision.action
             if action == EXPLORE:
@@ -528,6 +540,41 @@ class AgentRun:
             if not was_walkable:
                 walkable.discard(here)
             avoid.add(here)
+
+    def _wanderers(self) -> frozenset[str]:
+        if self.watch is None:
+            return frozenset()
+        return frozenset(kind for kind in PLANNER_CREATURES if self.watch.wanders(kind))
+
+    def _step_away(self, action: str) -> str | None:
+        """The direction of a step that takes the player out of reach of a creature next to it that
+        wanders and hurts at contact (None: no such creature, it is the one ``action`` attacks, or
+        no free cell is out of its reach). In ``survival_task`` the zombie bites and does not follow:
+        a fight without a sword costs four health, a step away nothing."""
+        if self.watch is None:
+            return None
+        kinds = {k for k in self._wanderers() if self.watch.hurts_at_contact(k)} - {_argument(action)}
+        if not kinds:
+            return None
+        from ..envs.mars.engine import DIRECTIONS
+
+        world = self.env.engine.world
+        px, py = self.scene.pos
+        threats = [(int(o.pos[0]), int(o.pos[1])) for o in world.objects
+                   if o is not self.env.player and getattr(o, "kind", None) in kinds and abs(int(o.pos[0]) - px) + abs(int(o.pos[1]) - py) <= 1]
+        if not threats:
+            return None
+        best: tuple[int, str] | None = None
+        for name in self._open_ways():
+            dx, dy = DIRECTIONS[name]
+            cell = (px + dx, py + dy)
+            material, obj = world[cell]
+            if obj is not None or material not in self.scene.beliefs.walkable:
+                continue
+            reach = min(abs(cell[0] - tx) + abs(cell[1] - ty) for tx, ty in threats)
+            if reach >= 2 and (best is None or reach > best[0]):
+                best = (reach, name)
+        return best[1] if best else None
 
     def _note_bite(self) -> None:
         """Health fell since the last decision: a creature next to the player, other than a zombie
