@@ -113,3 +113,12 @@ def test_the_planner_does_not_defend_against_a_wanderer():
     assert (step_.action, step_.goal) == ("attack(zombie)", "survive: defend")
     planner.wanderers = frozenset({"zombie"})
     assert planner.propose(facts, set()).goal != "survive: defend"
+
+
+def test_only_a_wanderer_that_bites_is_left_undefended():
+    run = AgentRun(AgentSpec(kind="walle"), "terrain_survival_task", steps=50, seed=0)
+    run.watch.sightings["zombie"] = STILL_SIGHTINGS
+    assert run.watch.wanders("zombie") and run._biting_wanderers() == frozenset(), \
+        "a zombie that never moves nor hurts is still fought in view (the kill is an achievement)"
+    run.watch.contact_hurts["zombie"] = 2
+    assert run._biting_wanderers() == {"zombie"}

@@ -18,7 +18,8 @@ APPROACH_RANGE = (2, 6)
 WANDER_MOVES = 12
 WANDER_SHARE = 0.6
 """A kind is a wanderer once seen to move WANDER_MOVES times in APPROACH_RANGE with fewer than this
-share of the moves toward the player (crafter's zombie: nine in ten; a random walk: half at most)."""
+share of the moves toward the player (crafter's zombie: seven in ten here; a
+random walk: half at most)."""
 STILL_SIGHTINGS = 30
 STILL_SHARE = 0.05
 """Or once seen STILL_SIGHTINGS times there and moving at fewer than this share of them."""

@@ -124,8 +124,8 @@ class Planner:
     """The map memory, when there is one: whether stations are known to stand within one 3x3
     square of each other."""
     wanderers: Set[str] = frozenset()
-    """Creature kinds seen not to come at the player: never fought to defend (walked away from when
-    they bite: see AgentRun._step_away), only for an achievement (set by the agent's loop)."""
+    """Creature kinds seen to bite and not to come at the player: never fought to defend (walked
+    away from: see AgentRun._step_away), only for an achievement (set by the agent's loop)."""
     _reach_only: bool = field(default=False, init=False, repr=False)
 
     def observe(self, action: str, success: bool, gained: Iterable[str]) -> None:

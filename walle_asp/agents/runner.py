@@ -367,7 +367,7 @@ class AgentRun:
             parched = self._parched(facts, planner, blocked) if can_experiment and isinstance(planner, Planner) else []
             curious = can_experiment and (health >= SAFE_HEALTH or bool(parched))
             if isinstance(planner, Planner):
-                planner.wanderers = self._wanderers()
+                planner.wanderers = self._biting_wanderers()
                 planner.stock = self._stock_for_retries(planner) if curious else {}
                 planner.probing = set(self._to_probe(planner)) if curious else set()
                 planner.dusk = 0 < steps_to_night(now, DUSK) <= DUSK
@@ -541,10 +541,15 @@ class AgentRun:
                 walkable.discard(here)
             avoid.add(here)
 
-    def _wanderers(self) -> frozenset[str]:
+    def _biting_wanderers(self) -> frozenset[str]:
+        """Kinds that hurt at contact and do not come at the player (see :class:`CreatureWatch`). A
+        wanderer that does not hurt is still fought in view, as common sense fights: the fight
+        is judged on what it costs, and it is the achievement's chance (in
+        ``terrain_survival_task`` zombies and skeletons never move; let be, they were killed a
+        third less often)."""
         if self.watch is None:
             return frozenset()
-        return frozenset(kind for kind in PLANNER_CREATURES if self.watch.wanders(kind))
+        return frozenset(kind for kind in PLANNER_CREATURES if self.watch.wanders(kind) and self.watch.hurts_at_contact(kind))
 
     def _step_away(self, action: str) -> str | None:
         """The direction of a step that takes the player out of reach of a creature next to it that
@@ -553,7 +558,7 @@ class AgentRun:
         a fight without a sword costs four health, a step away nothing."""
         if self.watch is None:
             return None
-        kinds = {k for k in self._wanderers() if self.watch.hurts_at_contact(k)} - {_argument(action)}
+        kinds = set(self._biting_wanderers()) - {_argument(action)}
         if not kinds:
             return None
         from ..envs.mars.engine import DIRECTIONS
