@@ -369,16 +369,17 @@ class Planner:
 
     def _walked_to(self, view: View, stations: Sequence[str]) -> str | None:
         """With none of ``stations`` near: the one the plan walks to, where the others are placed
-        unless they are known to stand together (of those in reach, the one whose placing lacks
-        the most of what is held, then the dearest); None for any of them when there is one, or
-        they stand together. Counted where the player
-        stands, the others' costs would be forgotten on the way and remembered on arrival: a
-        player between a far stone and a furnace walked to and fro for wood."""
+        (of those in reach, the one whose placing lacks the most of what is held, then the
+        dearest); None when there is one station, none in reach, or they are known to stand
+        together. Were the others' costs counted only by a station, they would be forgotten on
+        the way to it and remembered on arrival: a player walked between a far stone and a
+        furnace for wood it never held enough of."""
         if len(stations) < 2 or (self.together is not None and self.together(stations)):
             return None
         in_reach = [s for s in stations if view.has(f"reachable({s})")]
         if not in_reach:
             return None
+
         def placing(station: str) -> tuple[int, int, str]:
             cost = self.book.consumes.get(f"place({station})", {})
             return sum(max(0, k - view.count(item)) for item, k in cost.items()), sum(cost.values()), station
