@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections import Counter
 
 from .scene import VIEW_HALF
+from .world import VITALS
 
 WATCHED = ("cow", "zombie", "skeleton")
 APPROACH_RANGE = (2, 6)
@@ -43,10 +44,13 @@ class CreatureWatch:
 
     def before(self, env) -> tuple:
         """What the step about to be taken is compared against."""
-        player = env.player
-        near = [(obj, obj.kind, (int(obj.pos[0]), int(obj.pos[1]))) for obj in self._in_view(env) if obj.kind in WATCHED]
-        arrows = {id(obj) for obj in self._in_view(env) if obj.kind == "arrow"}
-        return near, arrows, player.health
+        near, arrows = [], set()
+        for obj in self._in_view(env):
+            if obj.kind in WATCHED:
+                near.append((obj, obj.kind, (int(obj.pos[0]), int(obj.pos[1]))))
+            elif obj.kind == "arrow":
+                arrows.add(id(obj))
+        return near, arrows, env.player.health
 
     def after(self, env, snapshot: tuple) -> None:
         near, arrows, health = snapshot
@@ -67,7 +71,7 @@ class CreatureWatch:
         for arrow in objects:
             if arrow.kind == "arrow" and id(arrow) not in arrows:
                 self.shooters.update(self._shooter(env, arrow))
-        if player.health < health and not any(player.inventory[v] <= 0 for v in ("food", "drink", "energy")):
+        if player.health < health and not any(player.inventory[v] <= 0 for v in VITALS if v != "health"):
             if any(obj.kind == "arrow" and _distance(obj.pos, here) <= 2 for obj in objects):
                 return
             close = {obj.kind for obj in objects if _distance(obj.pos, here) <= 1}
