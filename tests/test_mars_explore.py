@@ -712,3 +712,48 @@ def test_no_probe_or_farm_fills_the_one_gap_of_a_nook(monkeypatch):
     monkeypatch.setattr(explorer, "_food_sources", lambda thirst=False: ["plant"])
     assert explorer._farm(explorer._reachable()) != "place(plant)"
 
+
+
+def test_the_explorer_never_starts_a_kill_that_would_cost_its_last_health():
+    from test_mars_support import spawn
+
+    explorer = _staged_explorer("terrain_survival", ground="grass", radius=6, vitals=9)
+    skeleton = explorer.world.npc_objects["skeleton"]
+    assert (skeleton.kill_loss, skeleton.bite_loss) == (2, 2), "eating it costs 2 x 1 health, its blow 2 x 1"
+    spawn(explorer.env, "skeleton", (1, 0))
+    explorer.scene.observe(explorer.env)
+    explorer.env.player.health = 5
+    assert explorer._affordable("attack(skeleton)") and explorer._affordable("eat(skeleton)")
+    explorer.env.player.health = 4
+    assert not explorer._affordable("attack(skeleton)"), "the kill and one blow would leave nothing"
+    assert not explorer._affordable("eat(skeleton)")
+    assert explorer._survival() != "attack(skeleton)"
+    default = _staged_explorer(ground="grass", radius=6, vitals=9)
+    default.env.player.health = 1
+    assert not default._fatal_kill("zombie"), "crafter's zombie is no harm to kill"
+
+
+
+def test_a_station_at_the_end_of_a_tunnel_gets_its_neighbour_where_a_stone_is_mined_beside_it():
+    from test_mars_support import give, put
+
+    ex = importlib.import_module("walle_asp.envs.mars.explore")
+
+    explorer = _staged_explorer(ground="stone", radius=4, vitals=9, facing=(0, 1))
+    for offset in ((0, 0), (0, -1), (0, -2), (0, -3)):
+        put(explorer.env, offset, "path")  # a tunnel running up from the player
+    table = put(explorer.env, (0, 1), "table")  # at its end, below the player
+    explorer.scene.observe(explorer.env)
+    where = explorer.world.place["furnace"].where
+    assert explorer._placement(where, ("table",)) is None, "the one free cell by the table is the way out"
+    assert explorer._room(where, ("table",)) is None, "no pickaxe: no stone can be mined"
+    assert explorer._place("furnace", ("table",)) == "go_to(table)"
+    give(explorer.env, wood_pickaxe=1)
+    room = explorer._room(where, ("table",))
+    assert isinstance(room, ex.Walk) and room.then == "collect(stone)"
+    mined = ex._ahead_of(explorer.scene, room.moves)
+    assert max(abs(mined[0] - table[0]), abs(mined[1] - table[1])) <= 2 and explorer.env.engine.world[mined][0] == "stone"
+    explorer._act()
+    assert [t.action for t in explorer.transitions] == ["collect(stone)"]
+    assert explorer.env.engine.world[mined][0] == "path", "default's stone leaves path"
+    assert explorer._placement(where, ("table",)) == (), "the furnace goes where the stone was, by the table"

@@ -550,6 +550,8 @@ class Explorer:
 
     def _affordable(self, action: str) -> bool:
         target = _target_of(action)
+        if action.startswith(("attack(", "eat(")) and self._fatal_kill(target):
+            return False
         if target is None:
             return self.left() > RESERVE + 1 if action != "sleep" else self.left() > RESERVE + 20
         if action.startswith("go_to(") or action.split("(")[0] in ("collect", "drink", "eat", "attack"):
@@ -631,7 +633,7 @@ class Explorer:
             chases = spec.closable and spec.can_walk
             if hurts and not chases and self._evade_direction():
                 return EVADE  # killing it would hurt too, and it can be left behind
-            if kind in reachable:
+            if kind in reachable and not self._fatal_kill(kind):
                 return f"attack({kind})"
         sword = self._sword_now()
         if sword is not None:
@@ -685,6 +687,11 @@ class Explorer:
                 return stones
             return self._to_shelter(to_night)
         return None
+
+    def _fatal_kill(self, kind: str | None) -> bool:
+        """Killing ``kind`` costs health, and the kill with one blow of its own would leave none."""
+        spec = self.world.npc_objects.get(kind) if kind in CREATURES else None
+        return spec is not None and spec.kill_loss > 0 and self.env.player.health <= spec.kill_loss + spec.bite_loss
 
     def _tired_most(self) -> bool:
         """Energy is low and no higher than food or drink, and sleep is safe: no zombie or skeleton
@@ -1179,6 +1186,9 @@ class Explorer:
             return Walk(moves, f"place({thing})")
         reachable = self._reachable()
         if anchors:
+            room = self._room(rule.where, anchors)
+            if room is not None:
+                return room
             self.anchor_failures[thing] = self.anchor_failures.get(thing, 0) + 1
             if anchors[0] in reachable:
                 return f"go_to({anchors[0]})"
@@ -1231,9 +1241,29 @@ class Explorer:
     def _placement(self, where, anchors) -> tuple[str, ...] | None:
         """The fewest moves (at most :data:`PLACE_MOVES`) after which the player faces a free
         cell of a ``where`` material, standing with every ``anchors`` station in its 3x3 square."""
+        return self._facing_plan(np.isin(self.scene.material, self._ids(where)) & self.scene.seen, anchors, walls=True)
+
+    def _room(self, where, anchors) -> Walk | None:
+        """Where no free cell by ``anchors`` can be faced (a station at the end of a tunnel): the
+        moves to face, from beside them, a cell whose collect succeeds now and leaves a ``where``
+        material, and that collect; the station is placed there next."""
+        makes_room = [m for m, rule in sorted(self.world.collect.items())
+                      if rule.leaves.material in where and m not in where and self._expected(self._collect_action(m))]
+        if not makes_room:
+            return None
+        moves = self._facing_plan(np.isin(self.scene.material, self._ids(makes_room)) & self.scene.seen, anchors, walls=False)
+        if moves is None:
+            return None
+        front = _ahead_of(self.scene, moves)
+        return Walk(moves, self._collect_action(self.scene.label(int(self.scene.material[front]))))
+
+    def _facing_plan(self, allowed: np.ndarray, anchors, walls: bool) -> tuple[str, ...] | None:
+        """The fewest moves (at most PLACE_MOVES) after which the player faces an ``allowed`` cell
+        free of objects, standing with every ``anchors`` station in its 3x3 square (and, with
+        ``walls``, filling that cell would not shut it in)."""
         scene = self.scene
         enter, turn = scene.enterable(), scene.turnable()
-        allowed = np.isin(scene.material, self._ids(where)) & scene.seen
+        allowed = allowed.copy()
         for cell in scene.objects:
             allowed[cell] = False
         stand = np.ones(scene.area, bool)
@@ -1247,7 +1277,7 @@ class Explorer:
             following = []
             for (pos, facing), moves in frontier:
                 front = (pos[0] + facing[0], pos[1] + facing[1])
-                if scene.inside(front) and allowed[front] and stand[pos] and not self._walls_in(front, stand=pos):
+                if scene.inside(front) and allowed[front] and stand[pos] and not (walls and self._walls_in(front, stand=pos)):
                     return moves
                 if depth == PLACE_MOVES:
                     continue
@@ -1364,6 +1394,18 @@ class Walk:
 
     moves: tuple[str, ...]
     then: str
+
+
+def _ahead_of(scene: Scene, moves: tuple[str, ...]) -> tuple[int, int]:
+    """The cell faced after ``moves`` from where the player stands (a move into a cell that is
+    not enterable only turns)."""
+    enter = scene.enterable()
+    (x, y), (fx, fy) = scene.pos, scene.facing
+    for name in moves:
+        fx, fy = DIRECTIONS[name]
+        if scene.inside((x + fx, y + fy)) and enter[x + fx, y + fy] and (x + fx, y + fy) not in scene.objects:
+            x, y = x + fx, y + fy
+    return x + fx, y + fy
 
 
 def _dilate(mask: np.ndarray, radius: int) -> np.ndarray:

@@ -111,6 +111,16 @@ class NpcSpec(Model):
         """Killing it (which eats it, when eatable) costs health."""
         return self.eatable and self.eat_health_damage_func < 0
 
+    @property
+    def kill_loss(self) -> int:
+        """Health the kill itself costs: eating it, when eatable, adds twice its eat damage."""
+        return max(0, -2 * self.eat_health_damage_func) if self.eatable else 0
+
+    @property
+    def bite_loss(self) -> int:
+        """Health one of its blows costs the player awake, next to it (0 if it heals or never hits)."""
+        return max(0, -2 * self.closable_health_damage_func) if self.attackable else 0
+
 
 class DrinkEffect(Model):
     inc_drink_func: int
