@@ -735,7 +735,7 @@ def test_the_explorer_never_starts_a_kill_that_would_cost_its_last_health():
 
 
 def test_a_station_at_the_end_of_a_tunnel_gets_its_neighbour_where_a_stone_is_mined_beside_it():
-    from test_mars_support import give, put
+    from test_mars_support import front, give, put
 
     ex = importlib.import_module("walle_asp.envs.mars.explore")
 
@@ -751,9 +751,9 @@ def test_a_station_at_the_end_of_a_tunnel_gets_its_neighbour_where_a_stone_is_mi
     give(explorer.env, wood_pickaxe=1)
     room = explorer._room(where, ("table",))
     assert isinstance(room, ex.Walk) and room.then == "collect(stone)"
-    mined = ex._ahead_of(explorer.scene, room.moves)
-    assert max(abs(mined[0] - table[0]), abs(mined[1] - table[1])) <= 2 and explorer.env.engine.world[mined][0] == "stone"
     explorer._act()
+    mined = front(explorer.env)
+    assert max(abs(mined[0] - table[0]), abs(mined[1] - table[1])) <= 2
     assert [t.action for t in explorer.transitions] == ["collect(stone)"]
     assert explorer.env.engine.world[mined][0] == "path", "default's stone leaves path"
     assert explorer._placement(where, ("table",)) == (), "the furnace goes where the stone was, by the table"

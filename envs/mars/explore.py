@@ -1241,7 +1241,8 @@ class Explorer:
     def _placement(self, where, anchors) -> tuple[str, ...] | None:
         """The fewest moves (at most :data:`PLACE_MOVES`) after which the player faces a free
         cell of a ``where`` material, standing with every ``anchors`` station in its 3x3 square."""
-        return self._facing_plan(np.isin(self.scene.material, self._ids(where)) & self.scene.seen, anchors, walls=True)
+        plan = self._facing_plan(np.isin(self.scene.material, self._ids(where)) & self.scene.seen, anchors, walls=True)
+        return None if plan is None else plan[0]
 
     def _room(self, where, anchors) -> Walk | None:
         """Where no free cell by ``anchors`` can be faced (a station at the end of a tunnel): the
@@ -1251,16 +1252,16 @@ class Explorer:
                       if rule.leaves.material in where and m not in where and self._expected(self._collect_action(m))]
         if not makes_room:
             return None
-        moves = self._facing_plan(np.isin(self.scene.material, self._ids(makes_room)) & self.scene.seen, anchors, walls=False)
-        if moves is None:
+        plan = self._facing_plan(np.isin(self.scene.material, self._ids(makes_room)) & self.scene.seen, anchors, walls=False)
+        if plan is None:
             return None
-        front = _ahead_of(self.scene, moves)
+        moves, front = plan
         return Walk(moves, self._collect_action(self.scene.label(int(self.scene.material[front]))))
 
-    def _facing_plan(self, allowed: np.ndarray, anchors, walls: bool) -> tuple[str, ...] | None:
+    def _facing_plan(self, allowed: np.ndarray, anchors, walls: bool) -> tuple[tuple[str, ...], tuple[int, int]] | None:
         """The fewest moves (at most PLACE_MOVES) after which the player faces an ``allowed`` cell
         free of objects, standing with every ``anchors`` station in its 3x3 square (and, with
-        ``walls``, filling that cell would not shut it in)."""
+        ``walls``, filling that cell would not shut it in); the moves and that cell."""
         scene = self.scene
         enter, turn = scene.enterable(), scene.turnable()
         allowed = allowed.copy()
@@ -1278,7 +1279,7 @@ class Explorer:
             for (pos, facing), moves in frontier:
                 front = (pos[0] + facing[0], pos[1] + facing[1])
                 if scene.inside(front) and allowed[front] and stand[pos] and not (walls and self._walls_in(front, stand=pos)):
-                    return moves
+                    return moves, front
                 if depth == PLACE_MOVES:
                     continue
                 for name in MOVE_ORDER:
@@ -1394,18 +1395,6 @@ class Walk:
 
     moves: tuple[str, ...]
     then: str
-
-
-def _ahead_of(scene: Scene, moves: tuple[str, ...]) -> tuple[int, int]:
-    """The cell faced after ``moves`` from where the player stands (a move into a cell that is
-    not enterable only turns)."""
-    enter = scene.enterable()
-    (x, y), (fx, fy) = scene.pos, scene.facing
-    for name in moves:
-        fx, fy = DIRECTIONS[name]
-        if scene.inside((x + fx, y + fy)) and enter[x + fx, y + fy] and (x + fx, y + fy) not in scene.objects:
-            x, y = x + fx, y + fy
-    return x + fx, y + fy
 
 
 def _dilate(mask: np.ndarray, radius: int) -> np.ndarray:
