@@ -43,16 +43,17 @@ def facing_of(env) -> str:
     return material if material is not None else "boundary"
 
 
-def seen_creatures(env) -> set[str]:
+def objects_in_view(env):
+    """The objects other than the player in its 9x7 local view."""
     player = env.player
     px, py = int(player.pos[0]), int(player.pos[1])
-    kinds = set()
     for obj in env.engine.world.objects:
-        if obj is player:
-            continue
-        if abs(int(obj.pos[0]) - px) <= VIEW_HALF[0] and abs(int(obj.pos[1]) - py) <= VIEW_HALF[1]:
-            kinds.add(obj.semantic_kind)
-    return kinds
+        if obj is not player and abs(int(obj.pos[0]) - px) <= VIEW_HALF[0] and abs(int(obj.pos[1]) - py) <= VIEW_HALF[1]:
+            yield obj
+
+
+def seen_creatures(env) -> set[str]:
+    return {obj.semantic_kind for obj in objects_in_view(env)}
 
 
 def world_facts(env) -> list[str]:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections import Counter
 
-from .scene import VIEW_HALF
+from .state import objects_in_view
 from .world import VITALS
 
 WATCHED = ("cow", "zombie", "skeleton")
@@ -45,7 +45,7 @@ class CreatureWatch:
     def before(self, env) -> tuple:
         """What the step about to be taken is compared against."""
         near, arrows = [], set()
-        for obj in self._in_view(env):
+        for obj in objects_in_view(env):
             if obj.kind in WATCHED:
                 near.append((obj, obj.kind, (int(obj.pos[0]), int(obj.pos[1]))))
             elif obj.kind == "arrow":
@@ -67,7 +67,7 @@ class CreatureWatch:
                 if (int(obj.pos[0]), int(obj.pos[1])) != pos:
                     self.moves[kind] += 1
                     self.approaches[kind] += _distance(obj.pos, here) < was
-        objects = list(self._in_view(env))
+        objects = list(objects_in_view(env))
         for arrow in objects:
             if arrow.kind == "arrow" and id(arrow) not in arrows:
                 self.shooters.update(self._shooter(env, arrow))
@@ -91,14 +91,6 @@ class CreatureWatch:
 
     def hurts_at_contact(self, kind: str) -> bool:
         return self.contact_hurts[kind] >= CONTACT_HURTS
-
-    @staticmethod
-    def _in_view(env):
-        player = env.player
-        px, py = int(player.pos[0]), int(player.pos[1])
-        for obj in env.engine.world.objects:
-            if obj is not player and abs(int(obj.pos[0]) - px) <= VIEW_HALF[0] and abs(int(obj.pos[1]) - py) <= VIEW_HALF[1]:
-                yield obj
 
     @staticmethod
     def _shooter(env, arrow) -> set[str]:
