@@ -149,6 +149,28 @@ may(r_lava_hurts,T,lost(health,3)) :- occurs(T,drink(lava)), not failed(T).
     assert mpc.harm(facts, "drink(lava)") == "3 health"
 
 
+def test_a_possible_loss_of_food_seen_in_a_third_of_the_kills_is_judged_at_its_full_size():
+    """``survival``, eval seed 0: "killing a skeleton costs 6 food" was seen after a third of the
+    kills, weighed as a loss of two, and two fights to defend took eight food to none."""
+    rules = """\
+% r_skeleton_may_cost_food: attack(skeleton) uses 6 food (observed after 33% of successes)
+may(r_skeleton_may_cost_food,T,lost(food,6)) :- occurs(T,attack(skeleton)), not failed(T), count(T,food,N), N >= 6.
+% r_skeleton_may_cost_food_all: attack(skeleton) uses all food when fewer than 6 are held (observed after 33% of successes)
+may(r_skeleton_may_cost_food_all,T,lost(food,N)) :- occurs(T,attack(skeleton)), not failed(T), count(T,food,N), N > 0, N < 6.
+% r_tree_may_tire: collecting a tree uses 4 drink (observed after 20% of successes)
+may(r_tree_may_tire,T,lost(drink,4)) :- occurs(T,collect(tree)), not failed(T).
+% r_cow_may_hurt: killing a cow costs 2 health (observed after 50% of successes)
+may(r_cow_may_hurt,T,lost(health,2)) :- occurs(T,attack(cow)), not failed(T).
+"""
+    mpc = MPC(Scripted([]), WorldModel([gate_text(rules, "r.lp")]), rounds=3, lookahead=1)
+    fed = ["has(food,8)", "has(drink,4)", "has(health,9)", "facing(skeleton)"]
+    assert mpc.harm(fed, "attack(skeleton)", "survive: defend") == "6 food"
+    assert mpc.harm(["has(food,2)", "has(health,9)", "facing(skeleton)"], "attack(skeleton)", "survive: defend") == "2 food", "the last two food"
+    assert mpc.harm(["has(food,9)", "has(health,9)", "facing(skeleton)"], "attack(skeleton)") is None, "three are left"
+    assert mpc.harm(["has(drink,4)", "facing(tree)"], "collect(tree)") is None, "a fifth of it: 0.8 drink"
+    assert mpc.harm(["has(health,9)", "facing(cow)"], "attack(cow)") is None, "health is weighed by its chance: 1"
+
+
 def test_an_action_predicted_to_lose_what_it_is_done_for_is_turned_down():
     rules = """\
 % r_water_dries: drinking water costs 1 drink (observed after 100% of successes)
@@ -504,3 +526,40 @@ def test_energy_from_sleep_is_no_surprise_to_confirm_and_a_drink_from_lava_is():
     run._note_surprise(Transition(id="t2", before=["has(drink,3)", "facing(lava)"], action="collect(lava)", success=True, after=["has(drink,5)", "facing(lava)"]), planner)
     assert run.surprises == {"collect(lava)": (1, frozenset({"drink"}))}
     assert run._confirmations(["reachable(lava)", "reachable(grass)"], set()) == ["collect(lava)"]
+
+
+def test_health_lost_to_thirst_does_not_make_a_harmless_cow_an_attacker(monkeypatch):
+    """``survival``, eval seed 0: a player at drink 0 took the fall of its health for a bite and
+    fought the cows beside it, eight steps a fight, until it died of thirst."""
+    from test_mars_support import spawn, stage
+
+    from walle_asp.agents import mpc as mpc_module
+
+    run = AgentRun(AgentSpec(kind="walle"), "survival", steps=24, seed=0)
+    begin = run.skills.begin_episode
+
+    def staged(seed, index):
+        begin(seed, index)
+        stage(run.env, "grass", vitals=6)
+        run.env.player.inventory["drink"] = 0
+        run.env.player._recover = -15  # thirst takes a health point at the next step
+        spawn(run.env, "cow", (2, 0))
+        return run.skills.state()
+
+    run.skills.begin_episode = staged
+    seen = []
+    decide = mpc_module.MPC.decide
+
+    def recorded(self, facts, unlocked, blocked, hurt=False):
+        decision = decide(self, facts, unlocked, blocked, hurt)
+        seen.append((hurt, decision.goal, "has(drink,0)" in facts or not any(f.startswith("has(drink,") for f in facts)))
+        return decision
+
+    monkeypatch.setattr(mpc_module.MPC, "decide", recorded)
+    run.episode(0)
+    parched = [(hurt, goal) for hurt, goal, dry in seen if dry]
+    assert len(parched) >= 2 and run.env.player.health < 6, "thirst cost health before a drink"
+    assert not any(hurt for hurt, _ in parched)
+    assert not any(goal == "survive: defend" for _, goal in parched)
+    assert AgentRun._starving(["has(health,5)", "has(food,3)", "has(energy,2)"]), "no drink held: at 0"
+    assert not AgentRun._starving(["has(health,5)", "has(food,3)", "has(drink,1)", "has(energy,2)"])

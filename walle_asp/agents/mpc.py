@@ -23,6 +23,11 @@ VITALS = ("health", "food", "drink", "energy")
 HARM_HEALTH = 2
 HARM_VITAL = 3
 VITAL_FLOOR = 3
+RISKY_CHANCE = 0.25
+"""A possible loss of food or drink seen after at least this share of successes is judged at its
+full size: a fight that ate six of eight food in a third of the kills seen is not a loss of two.
+(Health is still weighed by its chance: over a skill of many steps it is lost to hunger, thirst
+and blows as well, and a sleep "seen to cost health" would be turned down.)"""
 PASSING_TIME = ("shelter", "sleep")
 """Skills that mostly let time pass (a night walled in, a sleep)."""
 SETTLED_SUPPORT = 8
@@ -85,7 +90,9 @@ class MPC:
         """What ``action`` is predicted to cost (certain effects, and possible ones weighted by the
         chance their gloss gives) when that is too much:
         HARM_HEALTH health or more, or HARM_VITAL or more of another vital that it leaves below
-        VITAL_FLOOR; None when the cost is bearable. A night in the shelter, or a sleep, done to
+        VITAL_FLOOR, or two or more that are all of it; None when the cost is bearable. A possible
+        loss weighs its chance times its size, a loss of food or drink its whole size from
+        RISKY_CHANCE up. A night in the shelter, or a sleep, done to
         survive is judged on health alone: the food and drink it costs are the hours passing, which
         any other choice pays as well. A fight to defend (``survive: defend``) is judged on every
         vital but health: the health it costs is the attacker's doing, and walking away from a
@@ -104,10 +111,12 @@ class MPC:
             if (hours_only and item != "health") or (defending and item == "health"):
                 continue
             if change == "lost" and item in VITALS and n is not None:
-                worst[item] = max(worst.get(item, 0), chance * n)
+                full = item != "health" and chance >= RISKY_CHANCE
+                worst[item] = max(worst.get(item, 0), n if full else chance * n)
         for item, loss in sorted(worst.items()):
             left = counts.get(item, 0) - loss
-            if (item == "health" and loss >= HARM_HEALTH) or (item != "health" and loss >= HARM_VITAL and left < VITAL_FLOOR):
+            if (item == "health" and loss >= HARM_HEALTH) or (
+                    item != "health" and left < VITAL_FLOOR and (loss >= HARM_VITAL or (loss >= 2 and left <= 0))):
                 return f"{loss:g} {item}"
         return None
 

@@ -377,7 +377,7 @@ class AgentRun:
                 retry = self._belief_probe(facts, planner)
             if health < last_health and self.aligner is not None:
                 self._note_bite()
-            decision = mpc.decide(facts, self.env.engine.unlocked, blocked, hurt=health < last_health)
+            decision = mpc.decide(facts, self.env.engine.unlocked, blocked, hurt=health < last_health and not self._starving(facts))
             if retry is not None and not decision.goal.startswith("survive"):
                 self._take_trial(retry, facts, probe)
                 why = "before paying for what it is believed to need" if probe else "again, with more"
@@ -591,6 +591,13 @@ class AgentRun:
         if any(self.skills.within(kind, 2) for kind in ("zombie", "skeleton", "arrow")):
             return
         self.biters.update(kind for kind in PLANNER_CREATURES if self.skills.within(kind, 1))
+
+    @staticmethod
+    def _starving(facts: Sequence[str]) -> bool:
+        """A vital other than health is at 0: health falls by itself, and a fall of it is no sign
+        of a creature that bites (in ``survival`` a player dying of thirst fought harmless cows as
+        its attackers until it died)."""
+        return any(_count(facts, v) <= 0 for v in VITALS if v != "health")
 
     def _hurt_from_outside(self) -> bool:
         """Something else may have cost the health of a step: a vital at 0 or a creature (or an
