@@ -242,6 +242,24 @@ def test_losses_of_all_that_was_held_count_toward_a_capped_cost():
     assert "uses 6 food, all of it when fewer are held (observed after 100% of successes)" in rules["r_attack_skeleton_may_cost_food_6_at_most"].gloss
 
 
+def test_kills_with_none_of_a_capped_cost_held_do_not_dilute_it():
+    """``survival``, eval seed 0: three kills of a skeleton at 4, 6 and 2 food, each leaving none,
+    then two more at no food: 3 of 5 successes showed the loss, below the share, and the cost that
+    had been learnt was forgotten (the next fight, at eight food, left one)."""
+    kills = [
+        T(1, ["has(food,4)", "has(health,9)"], "attack(skeleton)", True, ["has(health,9)"]),
+        T(2, ["has(food,6)", "has(health,9)"], "attack(skeleton)", True, ["has(health,9)"]),
+        T(3, ["has(food,2)", "has(health,9)"], "attack(skeleton)", True, ["has(health,9)"]),
+        T(4, ["has(health,9)"], "attack(skeleton)", True, ["has(health,9)"]),
+        T(5, ["has(health,9)"], "attack(skeleton)", True, ["has(health,9)"]),
+    ]
+    rules = {c.rule.id: c.rule for c in effect_candidates(kills) if "_may_cost_" in c.rule.id}
+    assert set(rules) == {"r_attack_skeleton_may_cost_food_6_at_most", "r_attack_skeleton_may_cost_food_6_all_below"}
+    assert "(observed after 100% of successes)" in rules["r_attack_skeleton_may_cost_food_6_at_most"].gloss
+    kept = kills[:2] + [T(6, ["has(food,5)", "has(health,9)"], "attack(skeleton)", True, ["has(food,5)", "has(health,9)"])]
+    assert not [c for c in effect_candidates(kept + kills[3:]) if "_may_cost_" in c.rule.id], "a kill at five food that lost none: 2 of 3"
+
+
 def test_an_action_never_seen_to_work_is_condemned_only_once_every_tool_was_held_at_a_failure():
     bare = [T(i, ["has(stone,3)"], "collect(coal)", False) for i in range(1, 5)]
     cands = failure_candidates(bare + [MAKE_PICKAXE], actions=["collect(coal)"])

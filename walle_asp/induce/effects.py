@@ -242,7 +242,8 @@ def _capped_losses(action, rows, drifting, learner) -> list[Candidate]:
     of all that was held (at least two), and that reading fits most successes (a drifting item may
     be off by one): two skeletons killed at four food and at six, each leaving none, cost "six
     food, all of it when fewer are held", and the player that learnt nothing from them fought the
-    next one at eight food and starved."""
+    next one at eight food and starved. The share is of the successes where some was held (none
+    held, none can be lost): two more kills at no food left a player that knew it blind to it."""
     out = []
     items = sorted({i for b, a in rows for i in b.counts if a.counts.get(i, 0) < b.counts[i]})
     for item in items:
@@ -252,7 +253,7 @@ def _capped_losses(action, rows, drifting, learner) -> list[Candidate]:
         if k < 2 or sum(1 for held, d in losses if d >= k - tolerance or 2 <= held == d) < MIN_OBSERVED:
             continue
         fits = sum(1 for held, d in losses if held > 0 and abs(d - min(k, held)) <= tolerance)
-        freq = fits / len(rows)
+        freq = fits / sum(1 for held, _ in losses if held > 0)
         if freq < CAPPED_SHARE:
             continue
         base = f"r_{_slug(action)}_may_cost_{_slug(item)}_{k}"
