@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import random
 
-from test_mars_support import fresh, front, put, stage
+from test_mars_support import fresh, front, give, put, stage
 
 from walle_asp.agents.runner import AgentRun, AgentSpec
 from walle_asp.envs.mars.scene import Beliefs, Scene
@@ -124,3 +124,59 @@ def test_hemmed_in_by_ground_kept_off_a_walk_still_takes_its_steps():
     run._explore(random.Random(0))
     assert env.step_count > before, "an exploring walk that takes no step loops the agent forever"
     assert env.engine.world[run.scene.pos][0] == "sand"
+
+
+def _pocket(run: AgentRun, beyond: str | None = None) -> None:
+    """The player on one cell of path walled in by stone as far as it sees (a shelter's nook in the
+    morning: no cell in reach borders ground never seen); with ``beyond``, a column of it two
+    cells to the right, seen and not reached."""
+    env = run.env
+    stage(env, ground="stone", radius=6, facing=(-1, 0))
+    put(env, (0, 0), "path")
+    if beyond is not None:
+        for dy in range(-6, 7):
+            put(env, (2, dy), beyond)
+    run.scene.reset()
+    run.scene.observe(env)
+
+
+def test_the_way_out_of_a_pocket_digs_the_fewest_cells_to_open_ground():
+    run = _agent_in_nook()
+    _pocket(run, beyond="grass")
+    assert not run.scene.frontier()
+    moves, cell = run.scene.dig_route({"stone"})
+    here = run.scene.pos
+    assert moves == ("right",) and cell == (here[0] + 1, here[1]), "one stone to the right opens on grass"
+    assert run.scene.dig_route({"diamond"}) is None, "no way out through what cannot be dug"
+
+
+def test_shut_in_the_agent_strikes_a_stone_a_collect_of_the_run_worked_on():
+    run = _agent_in_nook()
+    _pocket(run)
+    give(run.env, wood_pickaxe=1)
+    run.succeeded.add("collect(stone)")
+    run._explore(random.Random(0))
+    assert run.env.player.inventory["stone"] == 1, "the wall was struck"
+    assert run.env.engine.world[front(run.env)][0] == "path"
+    assert not run.undiggable
+
+
+def test_shut_in_the_agent_does_not_strike_what_no_collect_of_the_run_worked_on():
+    run = _agent_in_nook()
+    _pocket(run)
+    give(run.env, wood_pickaxe=1)
+    for _ in range(3):
+        run._explore(random.Random(0))
+    assert run.env.player.inventory["stone"] == 0
+    assert run.env.engine.world[run.scene.pos][0] == "path" and not run.scene.frontier()
+
+
+def test_a_strike_that_leaves_the_wall_standing_is_not_tried_again_this_episode():
+    run = _agent_in_nook()
+    _pocket(run)
+    run.succeeded.add("collect(stone)")  # with a pickaxe, once; none is held now
+    run._explore(random.Random(0))
+    assert run.undiggable == {"stone"}
+    before = run.env.step_count
+    run._explore(random.Random(0))
+    assert run.env.step_count > before and run.env.player.inventory["stone"] == 0

@@ -17,6 +17,7 @@ fails at once exactly when ``reachable(X)`` does not hold.
 
 from __future__ import annotations
 
+import heapq
 from collections import OrderedDict
 from dataclasses import dataclass, field
 
@@ -38,6 +39,9 @@ ENCLOSED_CELLS = 30
 filling the one way out of such a nook (a table set in the gap between diamonds and water) is a
 trap it cannot leave."""
 OPEN_TRIES = 8
+DIG_COST = 4
+"""What a cell to dig costs on a way out of a pocket (see :meth:`Scene.dig_route`), in moves: a
+turn, a strike, the step in, and what the strike may fail to do."""
 """Cells :meth:`Scene.plan_open` puts to the test before it gives up."""
 MEMO_STATES = 4
 """Scene states whose search results are kept (a plan through creatures looks at a second one)."""
@@ -410,6 +414,55 @@ class Scene:
         if not self.inside(cell) or dist[cell] < 0:
             return None
         return self._path_to(dist, cell)
+
+    def dig_route(self, diggable: set[str]) -> tuple[tuple[str, ...], tuple[int, int]] | None:
+        """Out of a pocket that holds no frontier: the moves that end facing the first cell to dig,
+        and that cell, on the cheapest way to ground outside (a cell never seen, or one believed
+        enterable that no walk reaches) over enterable cells (one each) and cells of ``diggable``
+        materials (DIG_COST each). None when no such way is known. A shelter's night can leave
+        the player in a nook of five cells walled by stone and diamonds, where every walk ends
+        where it began."""
+        enter = self.enterable()
+        dig = self.seen & ~enter & np.isin(self.material, self._ids(diggable))
+        for cell in self.visible:
+            dig[cell] = False
+        reached = self.distances() >= 0
+        outside = ~self.seen | (enter & ~reached)
+        start = self.pos
+        best: dict[tuple[int, int], int] = {start: 0}
+        back: dict[tuple[int, int], tuple[int, int]] = {}
+        queue = [(0, start)]
+        end = None
+        while queue:
+            cost, cell = heapq.heappop(queue)
+            if cost > best.get(cell, cost):
+                continue
+            if outside[cell]:
+                end = cell
+                break
+            for name in MOVE_ORDER:
+                dx, dy = DIRECTIONS[name]
+                nxt = (cell[0] + dx, cell[1] + dy)
+                if not self.inside(nxt) or not (enter[nxt] or dig[nxt] or outside[nxt]):
+                    continue
+                step = DIG_COST if dig[nxt] else 1
+                if cost + step < best.get(nxt, 1 << 30):
+                    best[nxt] = cost + step
+                    back[nxt] = cell
+                    heapq.heappush(queue, (cost + step, nxt))
+        if end is None:
+            return None
+        path = [end]
+        while path[-1] != start:
+            path.append(back[path[-1]])
+        path.reverse()
+        moves = []
+        for here, nxt in zip(path, path[1:]):
+            name = next(n for n in MOVE_ORDER if (here[0] + DIRECTIONS[n][0], here[1] + DIRECTIONS[n][1]) == nxt)
+            moves.append(name)
+            if dig[nxt]:
+                return tuple(moves), nxt
+        return None
 
     def frontier(self) -> list[tuple[int, int]]:
         """Reachable cells next to a cell never seen, nearest first (ties by position)."""

@@ -48,6 +48,10 @@ DUSK_LOW = {"drink": 7, "food": 6}
 DUSK_REACH: the night is spent in a nook, and where no stone walls it up the player waits awake
 through it, a hundred steps that cost some four drink and food."""
 DUSK_REACH = 30.0
+SOURCES_KEPT_FOR = ("drink", "food")
+"""Vitals whose sources' needs are held back (see Planner.kept)."""
+NOT_KEPT = ("health", "food", "drink", "energy")
+"""A vital is no item to keep in hand."""
 NIGHT_LOW = 1
 """At night a vital at or below this is topped up from a source within DUSK_REACH before the
 shelter (which leaves a nook it could not shut when one falls this low: see the shelter skill)."""
@@ -191,6 +195,21 @@ class Planner:
         if view.count("stone") < SHELTER_STONES:
             out.append(f"have(stone,{SHELTER_STONES})")
         out.extend(f"have({item},{n})" for item, n in sorted(self.stock.items()) if view.count(item) < n)
+        out.extend(f"have({item},{n})" for item, n in sorted(self.kept().items()) if view.count(item) < n)
+        return out
+
+    def kept(self) -> dict[str, int]:
+        """Items held back for a source of drink or food believed to need them and not to use them
+        up (a sapling in hand, where water is drunk only with one): once used elsewhere, they
+        are come by again."""
+        out: dict[str, int] = {}
+        for vital in SOURCES_KEPT_FOR:
+            for action in self.book.produces.get(vital, {}):
+                if action in self.book.impossible:
+                    continue
+                for item, k in self.book.requires.get(action, {}).items():
+                    if item not in NOT_KEPT and item not in self.book.consumes.get(action, {}):
+                        out[item] = max(out.get(item, 0), k)
         return out
 
     def _survival(self, view: View) -> Step | None:

@@ -225,6 +225,8 @@ class AgentRun:
         self.stock_since: dict[str, int] = {}
         """Per action being stocked for: the step of its last try (within the current episode)."""
         self.learn_seconds = 0.0
+        self.undiggable: set[str] = set()
+        """Materials a strike on the way out of a pocket left standing (this episode: see _dig_out)."""
         self.seen_near: dict[str, Counter] = {}
         if spec.kind == "oracle":
             self.found_near = dict(self.world.terrain_neighbour)
@@ -260,6 +262,7 @@ class AgentRun:
         if self.kg is None or self.spec.knowledge_in != "model":
             return
         self._learn_what_gives(book)
+        self._learn_what_sources_need(book)
         self._learn_what_is_left(book)
 
     def _learn_what_gives(self, book: RecipeBook) -> None:
@@ -272,6 +275,18 @@ class AgentRun:
             if "(" not in action or not d["rules"] or set(d["rules"]) & self._prior_ids:
                 continue  # a bare primitive (``do``) gives what it faces: no way the planner can aim
             book.produces[item][action] = (d["amount"] or 1, 1.0 if d["probability"] is None else d["probability"])
+
+    def _learn_what_sources_need(self, book: RecipeBook) -> None:
+        """What a source of drink or food the planner believes in needs held (the model's knowledge
+        graph's ``requires`` edges resting on learnt rules) joins its beliefs, so that the
+        planner keeps it (see ``Planner.goals``): in ``survival_task`` lava and water are drunk
+        only with a sapling in hand, and a player that planted its last sapling died of thirst
+        by the water. The oracle's are the world's own."""
+        for action, item, d in self.kg.edges("requires"):
+            if not d["rules"] or set(d["rules"]) & self._prior_ids or item in VITALS:
+                continue
+            if any(action in book.produces.get(vital, {}) for vital in ("drink", "food")):
+                book.requires[action][item] = max(book.requires[action].get(item, 0), d["amount"] or 1)
 
     def _learn_what_is_left(self, book: RecipeBook) -> None:
         """The model's word on what each collect leaves where it worked (its knowledge graph's
@@ -341,6 +356,7 @@ class AgentRun:
         rng = random.Random(seed)
         facts = self.skills.begin_episode(seed, index)
         self.stock_since = dict.fromkeys(self.stock_since, 0)  # step counts start again
+        self.undiggable = set()
         planner = self._proposer()
         if isinstance(planner, Planner):
             planner.biters = self.biters  # the run's, as it grows
@@ -873,6 +889,31 @@ class AgentRun:
             if scene.pos != where:
                 return
 
+    def _dig_out(self) -> bool:
+        """Shut in (nothing in reach borders ground never seen): walk to face the first cell on the
+        way out that a collect of this run worked on (:meth:`Scene.dig_route`) and strike it, as
+        unrecorded as exploring's moves; a material the strike left standing is not struck again
+        this episode (a tree gives wood and stays). True when a step was taken."""
+        diggable = {_argument(a) for a in self.succeeded if a.startswith("collect(")}
+        route = self.scene.dig_route(diggable - self.scene.beliefs.avoid - self.undiggable)
+        if route is None:
+            return False
+        moves, cell = route
+        first = self.env.step_count
+        for i, direction in enumerate(moves):
+            if self.env.done or self.env.step_count >= self.steps:
+                return self.env.step_count > first
+            start = self.scene.pos
+            self.skills.primitive(f"move_{direction}")
+            if i < len(moves) - 1 and self.scene.pos == start:
+                return True  # something stood in the way: decide again
+        if self.scene.front() == cell and not self.env.done and self.env.step_count < self.steps:
+            material = self.env.engine.world[cell][0]
+            self.skills.primitive("do")
+            if self.env.engine.world[cell][0] == material:
+                self.undiggable.add(material)
+        return self.env.step_count > first
+
     def _explore(self, rng: random.Random, seek: str | None = None) -> None:
         """Walk toward the edge of the map seen so far (unrecorded moves); when looking for a
         material, toward the edge nearest to what it is believed to be found next to. Standing on
@@ -896,6 +937,8 @@ class AgentRun:
                         candidates = ranked[:3]
             cell = rng.choice(candidates)
             moves = self.scene.path_to(cell) or ()
+        if not moves and not frontier and self._dig_out():
+            return
         if not moves:
             ways = self._open_ways()
             moves = [rng.choice(ways or ["left", "right", "up", "down"])] * 3
