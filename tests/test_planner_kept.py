@@ -20,8 +20,10 @@ may(r_collect_lava_may_gains_drink_2,T,gained(drink,2)) :- occurs(T,collect(lava
 fails(r_make_wood_sword_lacks_coal_1,T) :- occurs(T,make(wood_sword)), count(T,coal,N), N < 1.
 """
 
+
 def _planner(book: RecipeBook) -> Planner:
     return Planner(book, ["collect_diamond"])
+
 
 def _book(**requires) -> RecipeBook:
     book = RecipeBook()
@@ -29,12 +31,13 @@ def _book(**requires) -> RecipeBook:
     book.requires["collect(lava)"].update(requires)
     return book
 
+
 def test_an_item_a_drink_source_needs_held_is_a_goal_while_none_is_held():
     planner = _planner(_book(sapling=1))
     assert planner.kept() == {"sapling": 1}
-
     assert "have(sapling,1)" in planner.goals(View.of(["has(sapling,0)"]), set())
     assert "have(sapling,1)" not in planner.goals(View.of(["has(sapling,1)"]), set())
+
 
 def test_nothing_is_kept_for_a_source_that_uses_it_up_or_is_impossible_or_for_health():
     used = _book(sapling=1)
@@ -45,6 +48,7 @@ def test_nothing_is_kept_for_a_source_that_uses_it_up_or_is_impossible_or_for_he
     assert _planner(impossible).kept() == {}
     assert _planner(_book(health=2, food=1)).kept() == {}, "vitals are not items to keep"
 
+
 def test_learnt_requirements_of_a_drink_source_join_the_beliefs_and_others_do_not():
     kept = tuple(r for r in _prior_rules().rules if r.id != "r_cs_collect_lava")  # a success refuted it
     rules = RuleSet(rules=kept + gate_text(LEARNT, "learnt.lp").rules)
@@ -54,6 +58,7 @@ def test_learnt_requirements_of_a_drink_source_join_the_beliefs_and_others_do_no
     assert "coal" not in book.requires.get("make(wood_sword)", {}), "not a source of drink or food"
     assert _planner(book).kept() == {"sapling": 1}
     assert run.prior_book.requires.get("collect(lava)", {}) == {}, "common sense knows no such need"
+
 
 def test_the_oracle_keeps_what_the_world_s_own_drink_sources_need():
     run = AgentRun(AgentSpec(kind="oracle"), "survival_task", steps=50, seed=0)

@@ -39,10 +39,10 @@ ENCLOSED_CELLS = 30
 filling the one way out of such a nook (a table set in the gap between diamonds and water) is a
 trap it cannot leave."""
 OPEN_TRIES = 8
+"""Cells :meth:`Scene.plan_open` puts to the test before it gives up."""
 DIG_COST = 4
 """What a cell to dig costs on a way out of a pocket (see :meth:`Scene.dig_route`), in moves: a
 turn, a strike, the step in, and what the strike may fail to do."""
-"""Cells :meth:`Scene.plan_open` puts to the test before it gives up."""
 MEMO_STATES = 4
 """Scene states whose search results are kept (a plan through creatures looks at a second one)."""
 CREATURE_KINDS = ("cow", "zombie", "skeleton", "arrow", "plant", "ripe_plant")
@@ -430,7 +430,7 @@ class Scene:
         outside = ~self.seen | (enter & ~reached)
         start = self.pos
         best: dict[tuple[int, int], int] = {start: 0}
-        back: dict[tuple[int, int], tuple[int, int]] = {}
+        back: dict[tuple[int, int], tuple[tuple[int, int], str]] = {}  # cell -> (came from, move)
         queue = [(0, start)]
         end = None
         while queue:
@@ -448,20 +448,21 @@ class Scene:
                 step = DIG_COST if dig[nxt] else 1
                 if cost + step < best.get(nxt, 1 << 30):
                     best[nxt] = cost + step
-                    back[nxt] = cell
+                    back[nxt] = (cell, name)
                     heapq.heappush(queue, (cost + step, nxt))
         if end is None:
             return None
-        path = [end]
-        while path[-1] != start:
-            path.append(back[path[-1]])
-        path.reverse()
+        steps = []  # (move, the cell it enters), from the end back
+        cell = end
+        while cell != start:
+            came_from, name = back[cell]
+            steps.append((name, cell))
+            cell = came_from
         moves = []
-        for here, nxt in zip(path, path[1:]):
-            name = next(n for n in MOVE_ORDER if (here[0] + DIRECTIONS[n][0], here[1] + DIRECTIONS[n][1]) == nxt)
+        for name, entered in reversed(steps):
             moves.append(name)
-            if dig[nxt]:
-                return tuple(moves), nxt
+            if dig[entered]:
+                return tuple(moves), entered
         return None
 
     def frontier(self) -> list[tuple[int, int]]:

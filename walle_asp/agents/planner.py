@@ -19,7 +19,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Sequence, Set
 from dataclasses import dataclass, field
 
-from ..envs.mars.world import PLACEABLE
+from ..envs.mars.world import PLACEABLE, VITALS
 from .beliefs import RecipeBook
 
 CREATURES = ("cow", "zombie", "skeleton")
@@ -50,8 +50,6 @@ through it, a hundred steps that cost some four drink and food."""
 DUSK_REACH = 30.0
 SOURCES_KEPT_FOR = ("drink", "food")
 """Vitals whose sources' needs are held back (see Planner.kept)."""
-NOT_KEPT = ("health", "food", "drink", "energy")
-"""A vital is no item to keep in hand."""
 NIGHT_LOW = 1
 """At night a vital at or below this is topped up from a source within DUSK_REACH before the
 shelter (which leaves a nook it could not shut when one falls this low: see the shelter skill)."""
@@ -208,7 +206,7 @@ class Planner:
                 if action in self.book.impossible:
                     continue
                 for item, k in self.book.requires.get(action, {}).items():
-                    if item not in NOT_KEPT and item not in self.book.consumes.get(action, {}):
+                    if item not in VITALS and item not in self.book.consumes.get(action, {}):
                         out[item] = max(out.get(item, 0), k)
         return out
 

@@ -48,7 +48,7 @@ from ..records import RuleFileHeader, RuleSet, Transition
 from ..worldmodel import WorldModel
 from .beliefs import RecipeBook
 from .mpc import MPC, VITALS, may_chances, predicted_changes
-from .planner import CREATURES as PLANNER_CREATURES, DEFAULT_PLACEABLE, EXPLORE, INVENTORY_CAP, Planner, View
+from .planner import CREATURES as PLANNER_CREATURES, DEFAULT_PLACEABLE, EXPLORE, INVENTORY_CAP, SOURCES_KEPT_FOR, Planner, View
 
 log = logging.getLogger(__name__)
 
@@ -285,7 +285,7 @@ class AgentRun:
         for action, item, d in self.kg.edges("requires"):
             if not d["rules"] or set(d["rules"]) & self._prior_ids or item in VITALS:
                 continue
-            if any(action in book.produces.get(vital, {}) for vital in ("drink", "food")):
+            if any(action in book.produces.get(vital, {}) for vital in SOURCES_KEPT_FOR):
                 book.requires[action][item] = max(book.requires[action].get(item, 0), d["amount"] or 1)
 
     def _learn_what_is_left(self, book: RecipeBook) -> None:
