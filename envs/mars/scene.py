@@ -237,11 +237,12 @@ class Scene:
         return ok
 
     def turnable(self) -> np.ndarray:
-        """Cells a move toward is believed to be refused: seen and not enterable, not avoided."""
+        """Cells a move toward is believed to be refused: seen and not enterable, not avoided
+        unless of a material a move was seen to be refused by (lava that is a wall, not a death)."""
         return self._memoised("turnable", self._turnable)
 
     def _turnable(self) -> np.ndarray:
-        avoid = np.isin(self.material, self._ids(self.beliefs.avoid))
+        avoid = np.isin(self.material, self._ids(self.beliefs.avoid - self.beliefs.solid))
         occupied = np.zeros(self.area, bool)
         for (x, y) in self.visible:
             occupied[x, y] = True
@@ -414,6 +415,33 @@ class Scene:
         if not self.inside(cell) or dist[cell] < 0:
             return None
         return self._path_to(dist, cell)
+
+    def bump_route(self, materials: set[str], limit: int) -> tuple[tuple[str, ...], tuple[int, int]] | None:
+        """The moves of the shortest walk, at most ``limit`` of them, that end with a move toward
+        a seen cell of one of ``materials`` (the last move is that bump), and that cell; None when
+        no such cell borders ground in reach. Ground kept off is faced this way to learn whether it
+        refuses the move."""
+        target = self.seen & np.isin(self.material, self._ids(materials))
+        for cell in self.visible:
+            target[cell] = False
+        if not target.any():
+            return None
+        dist = self.distances()
+        best = None
+        for x, y in np.argwhere(target):
+            for name in MOVE_ORDER:
+                dx, dy = DIRECTIONS[name]
+                stand = (int(x) - dx, int(y) - dy)
+                if not self.inside(stand) or dist[stand] < 0 or dist[stand] + 1 > limit:
+                    continue
+                key = (int(dist[stand]), stand, name)
+                if best is None or key < best[0]:
+                    best = (key, (int(x), int(y)))
+        if best is None:
+            return None
+        (_, stand, name), cell = best
+        walk = self._path_to(self.distances(), stand) if stand != self.pos else ()
+        return tuple(walk) + (name,), cell
 
     def dig_route(self, diggable: set[str]) -> tuple[tuple[str, ...], tuple[int, int]] | None:
         """Out of a pocket that holds no frontier: the moves that end facing the first cell to dig,

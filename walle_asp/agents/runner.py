@@ -70,6 +70,13 @@ MAX_IDLE = 8
 """Skills in a row that took no step (a go_to already facing its target) before a noop lets time pass."""
 SUDDEN_LOSS = 3
 """A loss of at least this much health in the step that enters new ground is blamed on it."""
+LAST_RESORT_HEALTH = 3
+"""At or below this health, with drink or food at 0 and no source of it in reach, WALL-E puts
+ground kept off by common sense alone (lava) to the test: it bumps into the nearest such cell, at
+most LAST_RESORT_MOVES moves off. A death it was bound for anyway comes some steps sooner, or the
+ground turns out a wall to stand at: in ``terrain_survival_task`` lava refuses the player and
+quenches thirst, and a player that never faced it died of thirst beside it."""
+LAST_RESORT_MOVES = 16
 CHRONIC_ENTRIES = 4
 CHRONIC_SHARE = 0.6
 """Ground is kept off once at least CHRONIC_ENTRIES steps onto it, and that share of all, cost health."""
@@ -228,6 +235,8 @@ class AgentRun:
         self.undiggable: set[str] = set()
         """Materials a strike on the way out of a pocket left standing (this episode: see _dig_out)."""
         self.seen_near: dict[str, Counter] = {}
+        self.untested_ground = set(self.scene.beliefs.avoid)
+        """Ground kept off on common sense alone, never bumped into (see :meth:`_last_resort`)."""
         if spec.kind == "oracle":
             self.found_near = dict(self.world.terrain_neighbour)
         else:
@@ -404,6 +413,12 @@ class AgentRun:
                     decision = replace(decision, action=trial, goal=f"experiment: {trial} for {', '.join(parched)}", predicted_ok=None)
                 else:  # nothing here left to try: new ground may hold what works
                     decision = replace(decision, action=EXPLORE, goal=f"explore: for {', '.join(parched)}", seek=None, predicted_ok=None)
+            elif can_experiment and not decision.goal.startswith(("survive: drink", "survive: food", "survive: defend")):
+                trial = self._last_resort(facts, rng, blocked)
+                if trial is not None:
+                    decision = replace(decision, action=trial, goal=f"experiment: {trial}, the last resort", predicted_ok=None)
+                elif self.env.done:
+                    break
             last_health = health
             away = self._step_away(decision.action)
             if away is not None:
@@ -861,6 +876,42 @@ class AgentRun:
                     if action not in self.tried and action not in blocked and thing not in NOT_COLLECTED:
                         options.append(action)
         return rng.choice(sorted(options)) if options else None
+
+    def _last_resort(self, facts: Sequence[str], rng: random.Random, blocked: set[str]) -> str | None:
+        """At LAST_RESORT_HEALTH or less with drink or food at 0: a collect of a material in reach
+        never tried in this run (see :meth:`_untried`), else a walk (unrecorded moves) that bumps
+        into the nearest cell of :attr:`untested_ground`. Refused, the ground is a wall the scene
+        now lets the player face, and the collect of it is the trial returned; entered unharmed,
+        it is walkable ground; entered at a loss, the loss is the lesson (:meth:`_on_enter`)."""
+        if _count(facts, "health") > LAST_RESORT_HEALTH:
+            return None
+        if all(_count(facts, v) > 0 for v in ("drink", "food")):
+            return None
+        untried = self._untried(list(facts), rng, blocked)
+        if untried is not None or not self.untested_ground:
+            return untried
+        route = self.scene.bump_route(self.untested_ground, LAST_RESORT_MOVES)
+        if route is None:
+            return None
+        moves, cell = route
+        world = self.env.engine.world
+        material = world[cell][0]
+        for i, direction in enumerate(moves):
+            if self.env.done or self.env.step_count >= self.steps:
+                return None
+            start = self.scene.pos
+            self.skills.primitive(f"move_{direction}")
+            if i < len(moves) - 1 and self.scene.pos == start:
+                return None  # something stood in the way: decide again
+        self.untested_ground.discard(material)
+        log.info("%s: %s bumps into %s as a last resort (%s)", self.world_name, self.spec.label, material,
+                 "refused" if self.scene.pos != cell else "entered")
+        if self.env.done or self.scene.pos == cell:
+            if not self.env.done and _count(self.skills.state(), "health") >= _count(facts, "health"):
+                self.scene.beliefs.avoid.discard(material)
+                self.scene.beliefs.walkable.add(material)
+            return None
+        return f"collect({material})" if material in self.scene.beliefs.solid else None
 
     def _learn_where_things_are(self) -> None:
         """The scene graph's lesson of an episode: next to what each material was seen."""
