@@ -109,3 +109,28 @@ def test_an_empty_evaluation_is_bad_input():
         evaluate(resolve_worlds("default"), [parse_agent("prior")], episodes=0, steps=10)
     with pytest.raises(BadInputError, match="at least one world and one agent"):
         evaluate(resolve_worlds("default"), [], episodes=1, steps=10)
+
+
+def test_a_death_is_named_by_the_vitals_at_0_else_harm():
+    from walle_asp.agents.runner import death_cause
+
+    assert death_cause({"health": 0, "food": 3, "drink": 0, "energy": 2}) == "thirst"
+    assert death_cause({"health": 0, "food": 0, "drink": 0, "energy": 0}) == "thirst+hunger+fatigue"
+    assert death_cause({"health": 0, "food": 5, "drink": 5, "energy": 5}) == "harm"
+
+
+def test_episodes_keep_their_end_vitals_and_rows_count_deaths_by_cause():
+    from walle_asp.agents.runner import AgentRun, AgentSpec
+    from walle_asp.eval.report import markdown
+    from walle_asp.eval.summary import row
+
+    run = AgentRun(AgentSpec(kind="prior"), "default", steps=40, seed=1)
+    lived = run.episode(0)
+    assert not lived.died and lived.death is None
+    assert set(lived.vitals) == {"health", "food", "drink", "energy"} and lived.vitals["health"] == run.env.player.inventory["health"]
+    thirst = lived.model_copy(update={"died": True, "death": "thirst", "episode": 1})
+    harm = lived.model_copy(update={"died": True, "death": "harm", "episode": 2})
+    r = row("default", "default", AgentSpec(kind="prior"), [lived, thirst, harm, thirst])
+    assert r["deaths"] == 3 and r["death_causes"] == {"harm": 1, "thirst": 2}
+    table = markdown([dict(r, oracle_ratio=None)], {"episodes": 4, "steps": 40, "seed": 1})
+    assert "| default | prior | 3 / 4 | harm 1, thirst 2 |" in table.splitlines()

@@ -121,6 +121,10 @@ class EpisodeResult(BaseModel):
     learn_seconds: float
     seconds: float
     died: bool
+    vitals: dict[str, int] = {}
+    """Health, food, drink and energy when the episode ended."""
+    death: str | None = None
+    """Why a death came (see :func:`death_cause`); None for an episode that lived to its end."""
 
 
 def action_universe(world) -> list[str]:
@@ -491,6 +495,7 @@ class AgentRun:
         if self.aligner is not None and "scene" in self.spec.knowledge:
             self._learn_where_things_are()
         info = self.env.info
+        vitals = {v: int(self.env.player.inventory[v]) for v in VITALS}
         return EpisodeResult(
             world=self.world_name,
             agent=self.spec.label,
@@ -507,6 +512,8 @@ class AgentRun:
             learn_seconds=round(self.learn_seconds - learn_before, 3),
             seconds=round(time.perf_counter() - start, 3),
             died=bool(info["dead"]),
+            vitals=vitals,
+            death=death_cause(vitals) if info["dead"] else None,
         )
 
     def _on_enter(self, material: str | None, health_before: int, health_after: int) -> None:
@@ -1026,6 +1033,18 @@ RETRIED = ("place", "make", "collect", "drink")
 """Kinds of action an experiment tries again after it has only ever failed."""
 EXPECTED = 0.5
 """A possible effect at this chance or more is expected of a success (see _surprising_effects)."""
+
+
+STARVED = {"drink": "thirst", "food": "hunger", "energy": "fatigue"}
+"""The want a vital at 0 is, named as a cause of death."""
+
+
+def death_cause(vitals: dict[str, int]) -> str:
+    """Why a player with these vitals at its death died: the wants of the vitals at 0, joined by
+    "+" in the order drink, food, energy (each drains health while it lasts), else "harm" (blows,
+    arrows, lava or ground that kills, with every vital above 0)."""
+    wants = [name for vital, name in STARVED.items() if vitals.get(vital, 1) <= 0]
+    return "+".join(wants) or "harm"
 
 
 def _argument(action: str) -> str | None:

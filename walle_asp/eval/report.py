@@ -54,6 +54,13 @@ def markdown(rows: list[dict], config: dict) -> str:
             lines += ["", f"Mean over {titles[key]}:", "", "| agent | reward | score | achievements | reward / oracle |", "|---|---:|---:|---:|---:|"]
             for m in table:
                 lines.append(f"| {m['agent']} | {m['reward_mean']:.2f} | {m['score_mean']:.1f} | {m['achievements_mean']:.1f} | {_ratio(m['oracle_ratio_mean'])} |")
+    died = [r for r in rows if r.get("deaths")]
+    if died:
+        lines += ["", "Deaths before the last step, by cause (a vital at 0 when health ran out; harm: none was):", "",
+                  "| world | agent | deaths | causes |", "|---|---|---:|---|"]
+        for r in died:
+            causes = ", ".join(f"{cause} {n}" for cause, n in r.get("death_causes", {}).items())
+            lines.append(f"| {r['world']} | {r['agent']} | {r['deaths']} / {r['episodes']} | {causes} |")
     return "\n".join(lines) + "\n"
 
 

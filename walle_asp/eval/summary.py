@@ -9,6 +9,7 @@ oracle's in the same world (``None`` without an oracle, or when the oracle's is 
 from __future__ import annotations
 
 import statistics
+from collections import Counter
 from collections.abc import Sequence
 
 from ..agents.runner import AgentSpec, EpisodeResult
@@ -45,6 +46,7 @@ def row(world_label: str, world_spec: str, spec: AgentSpec, episodes: Sequence[E
         "mispredictions_mean": _mean([e.mispredictions for e in episodes]),
         "rules_final": episodes[-1].rules if episodes else 0,
         "deaths": sum(e.died for e in episodes),
+        "death_causes": dict(sorted(Counter(e.death for e in episodes if e.death).items())),
         "learn_seconds": round(sum(e.learn_seconds for e in episodes), 3),
         "seconds": round(sum(e.seconds for e in episodes), 3),
         "oracle_ratio": None,
