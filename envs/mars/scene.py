@@ -440,7 +440,7 @@ class Scene:
         if best is None:
             return None
         (_, stand, name), cell = best
-        walk = self._path_to(self.distances(), stand) if stand != self.pos else ()
+        walk = self._path_to(dist, stand) if stand != self.pos else ()
         return tuple(walk) + (name,), cell
 
     def dig_route(self, diggable: set[str]) -> tuple[tuple[str, ...], tuple[int, int]] | None:

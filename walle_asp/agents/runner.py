@@ -901,15 +901,9 @@ class AgentRun:
         if route is None:
             return None
         moves, cell = route
-        world = self.env.engine.world
-        material = world[cell][0]
-        for i, direction in enumerate(moves):
-            if self.env.done or self.env.step_count >= self.steps:
-                return None
-            start = self.scene.pos
-            self.skills.primitive(f"move_{direction}")
-            if i < len(moves) - 1 and self.scene.pos == start:
-                return None  # something stood in the way: decide again
+        material = self.env.engine.world[cell][0]
+        if not self._walk(moves):
+            return None
         self.untested_ground.discard(material)
         log.info("%s: %s bumps into %s as a last resort (%s)", self.world_name, self.spec.label, material,
                  "refused" if self.scene.pos != cell else "entered")
@@ -947,6 +941,18 @@ class AgentRun:
             if scene.pos != where:
                 return
 
+    def _walk(self, moves: Sequence[str]) -> bool:
+        """Take ``moves`` (unrecorded, as exploring's); the last may be a bump. False when the
+        episode ended or something stood in the way of one before the last (decide again)."""
+        for i, direction in enumerate(moves):
+            if self.env.done or self.env.step_count >= self.steps:
+                return False
+            start = self.scene.pos
+            self.skills.primitive(f"move_{direction}")
+            if i < len(moves) - 1 and self.scene.pos == start:
+                return False
+        return True
+
     def _dig_out(self) -> bool:
         """Shut in (nothing in reach borders ground never seen): walk to face the first cell on the
         way out that a collect of this run worked on (:meth:`Scene.dig_route`) and strike it, as
@@ -958,13 +964,8 @@ class AgentRun:
             return False
         moves, cell = route
         first = self.env.step_count
-        for i, direction in enumerate(moves):
-            if self.env.done or self.env.step_count >= self.steps:
-                return self.env.step_count > first
-            start = self.scene.pos
-            self.skills.primitive(f"move_{direction}")
-            if i < len(moves) - 1 and self.scene.pos == start:
-                return True  # something stood in the way: decide again
+        if not self._walk(moves):
+            return self.env.step_count > first
         if self.scene.front() == cell and not self.env.done and self.env.step_count < self.steps:
             material = self.env.engine.world[cell][0]
             self.skills.primitive("do")
