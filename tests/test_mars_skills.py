@@ -553,3 +553,34 @@ def test_a_walk_to_fight_a_creature_goes_on_when_hurt_with_it_close_and_stops_wh
     t = skills.run("attack(cow)").transition
     assert not t.success
     assert "under attack" in t.feedback
+
+
+def _grass_far_and_by_the_furnace():
+    """Sand around; a furnace above the player; the nearest grass (two moves to face) away from
+    it; another grass (three moves) faced from a cell beside it."""
+    env, skills = _skills(ground="sand", radius=6)
+    furnace = put(env, (0, -1), "furnace")
+    near_grass, by_furnace = put(env, (-3, 0), "grass"), put(env, (1, -3), "grass")
+    skills.scene.reset()
+    skills.scene.observe(env)
+    return env, skills, furnace, near_grass, by_furnace
+
+
+def test_a_go_to_beside_a_station_ends_where_the_station_is_near():
+    env, skills, _furnace, near_grass, by_furnace = _grass_far_and_by_the_furnace()
+    result = skills.run("go_to(grass)", beside=("furnace",))
+    assert result.transition.success and front(env) == by_furnace, (result.transition.feedback, front(env))
+    assert "near(furnace)" in result.transition.after
+
+
+def test_a_go_to_without_beside_takes_the_nearest():
+    env, skills, _furnace, near_grass, _by = _grass_far_and_by_the_furnace()
+    result = skills.run("go_to(grass)")
+    assert result.transition.success and front(env) == near_grass
+    assert "near(furnace)" not in result.transition.after
+
+
+def test_a_go_to_beside_a_station_never_seen_takes_the_nearest():
+    env, skills, _furnace, near_grass, _by = _grass_far_and_by_the_furnace()
+    result = skills.run("go_to(grass)", beside=("table",))
+    assert result.transition.success and front(env) == near_grass, "no table known: any grass will do"

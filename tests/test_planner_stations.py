@@ -3,6 +3,7 @@ between them for ever."""
 
 from __future__ import annotations
 
+from walle_asp.agents.mpc import MPC
 from walle_asp.agents.planner import Planner
 from walle_asp.agents.runner import AgentRun, AgentSpec
 
@@ -152,3 +153,19 @@ def test_the_map_memory_knows_stations_that_stand_within_one_square():
     scene.material[6, 3] = code["furnace"]
     assert not scene.together(["table", "furnace"])
     assert not scene.together(["table", "iron"]), "no iron seen"
+
+
+def test_ground_for_a_table_by_the_furnace_is_walked_to_without_leaving_the_furnace():
+    facts = [f for f in READY if f != "has(wood,1)"] + ["has(wood,3)", "reachable(table)", "reachable(furnace)",
+                                                       "reachable(grass)", "facing(furnace)", "near(furnace)", "near(grass)"]
+    step = _planner().propose(facts, set(), set())
+    assert (step.action, step.beside) == ("go_to(grass)", ("furnace",)), step
+    decision = MPC(_planner()).decide(facts, set(), set())
+    assert (decision.action, decision.beside) == ("go_to(grass)", ("furnace",)), "the skill is told what to stay by"
+
+
+def test_a_walk_to_ground_for_a_lone_station_keeps_nothing_near():
+    planner = _planner()
+    planner.achievements = ["place_table"]
+    step = planner.propose(VITALS + ["has(wood,3)", "reachable(grass)", "facing(stone)", "near(furnace)"], set(), set())
+    assert (step.action, step.beside) == ("go_to(grass)", ()), step

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import heapq
 from collections import OrderedDict
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numba
@@ -318,7 +319,8 @@ class Scene:
         """The cheapest believed moves that end facing a cell holding ``target`` (None if none)."""
         return self._memoised(f"plan {target}", lambda: self._plan(target))
 
-    def _plan(self, target: str, exclude: np.ndarray | None = None) -> Plan | None:
+    def _plan(self, target: str, exclude: np.ndarray | None = None, stand: np.ndarray | None = None) -> Plan | None:
+        """``stand``: the cells the player may end on (all when None)."""
         code = self._code_of(target)
         if code is None:
             return None
@@ -331,6 +333,8 @@ class Scene:
             faced = _shift(content, -dx, -dy, fill=-1) == code
             if exclude is not None:
                 faced &= ~_shift(exclude, -dx, -dy)
+            if stand is not None:
+                faced &= stand
             cost = facings[name][0]
             options = faced & (cost >= 0)
             if not options.any():
@@ -370,6 +374,30 @@ class Scene:
             if plan is None:
                 return None
             if not self.shuts_in(plan.cell, plan.positions[-1] if plan.positions else self.pos):
+                return plan
+            exclude[plan.cell] = True
+        return None
+
+    def plan_beside(self, target: str, stations: Sequence[str]) -> Plan | None:
+        """:meth:`plan_open`, ending on a cell whose 3x3 square holds every one of ``stations``
+        (a table placed for a make that needs it and the furnace the player stands by); None when
+        no such cell is known to face ``target``."""
+        content = self.content()
+        stand = np.ones(self.area, bool)
+        for station in stations:
+            code = self._code_of(station)
+            if code is None:
+                return None
+            at = content == code
+            square = np.zeros(self.area, bool)
+            for dx in (-1, 0, 1):
+                for dy in (-1, 0, 1):
+                    square |= _shift(at, dx, dy)
+            stand &= square
+        exclude = np.zeros(self.area, bool)
+        for _ in range(OPEN_TRIES):
+            plan = self._plan(target, exclude, stand)
+            if plan is None or not self.shuts_in(plan.cell, plan.positions[-1] if plan.positions else self.pos):
                 return plan
             exclude[plan.cell] = True
         return None

@@ -35,7 +35,7 @@ sleep: a skill whose first primitive is replaced stops there and fails.
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import logging
 from dataclasses import dataclass
@@ -124,6 +124,7 @@ class Skills:
         self._steps = 0
         self._reward = 0.0
         self._budget: int | None = None
+        self._beside: tuple[str, ...] = ()
         self.covers: list[tuple[str, str]] = []
         """Per cover taken for a night's shelter or a sleep, over the run: the skill and "sealed",
         or why it stayed open (see :meth:`_cover_obstacle`)."""
@@ -169,8 +170,10 @@ class Skills:
 
     # ------------------------------------------------------------------ running one action
 
-    def run(self, action: str, max_steps: int | None = None) -> SkillResult:
-        """Run ``action`` (a term string) using at most ``max_steps`` primitive steps."""
+    def run(self, action: str, max_steps: int | None = None, beside: Sequence[str] = ()) -> SkillResult:
+        """Run ``action`` (a term string) using at most ``max_steps`` primitive steps. ``beside``:
+        stations a ``go_to`` should end within the 3x3 square of, where it can (a walk to ground
+        for a table, by the furnace the make needs as well)."""
         if self.env.done:
             raise EnvError("the episode is over; call begin_episode()")
         if max_steps is not None and max_steps < 1:
@@ -179,6 +182,7 @@ class Skills:
         self._steps = 0
         self._reward = 0.0
         self._budget = max_steps
+        self._beside = tuple(beside)
         start_step = self.env.step_count
         handler = getattr(self, f"_do_{name}")
         before, observation, term, success, feedback, stochastic = handler(arg)
@@ -248,7 +252,7 @@ class Skills:
 
     def _do_go_to(self, target: str):
         before, observation = self._snapshot()
-        nav = self._navigate(target, keep=0)
+        nav = self._navigate(target, keep=0, beside=self._beside)
         feedback = f"go_to({target}): {nav.reason}"
         return before, observation, f"go_to({target})", nav.ok, feedback, (not nav.ok) and nav.stochastic
 
@@ -796,7 +800,7 @@ class Skills:
         plan = self.scene.plan(target)
         return None if plan is None else len(plan.moves)
 
-    def _navigate(self, target: str, keep: int = 1) -> _Nav:
+    def _navigate(self, target: str, keep: int = 1, beside: Sequence[str] = ()) -> _Nav:
         """Follow the current best plan, replanning after every move (the map memory grows).
 
         ``keep`` steps of the budget are left for what the skill does once there. With
@@ -805,14 +809,19 @@ class Skills:
         fight itself (stopping there, the player walked on to its next goal with the zombie at
         its back, and died of it).
         """
-        plan = self.scene.plan_open(target) if self.keep_ways_open and target not in CREATURES else None
+        by = self.scene.plan_beside(target, beside) if beside and target not in CREATURES else None
+        beside = beside if by is not None else ()
+        plan = by or (self.scene.plan_open(target) if self.keep_ways_open and target not in CREATURES else None)
         open_only = plan is not None
-        if state_facts.facing_of(self.env) == target and not (open_only and self.scene.shuts_in(self.scene.front())):
+        if state_facts.facing_of(self.env) == target and not (open_only and self.scene.shuts_in(self.scene.front())) and self._stands_by(beside):
             return _Nav(True, "already facing it", False)
 
         def replan() -> Plan | None:
-            nonlocal open_only
-            plan = self.scene.plan_open(target) if open_only else None
+            nonlocal open_only, beside
+            plan = self.scene.plan_beside(target, beside) if beside else None
+            if plan is None:
+                beside = ()  # no such cell left in reach: the others will do
+                plan = self.scene.plan_open(target) if open_only else None
             if plan is None:
                 open_only = False  # no such cell left in reach: any will do
                 plan = self.scene.plan(target)
@@ -830,7 +839,7 @@ class Skills:
                 if not (target in CREATURES and self.within(target, FIGHT_RANGE)):
                     return _Nav(False, f"under attack after {used} moves", True)
                 health = self.env.player.health
-            if state_facts.facing_of(self.env) == target and not (open_only and self.scene.shuts_in(self.scene.front())):
+            if state_facts.facing_of(self.env) == target and not (open_only and self.scene.shuts_in(self.scene.front())) and self._stands_by(beside):
                 return _Nav(True, f"reached in {used} moves", False)
             if self.env.done:
                 return _Nav(False, "the episode ended", True)
@@ -863,6 +872,13 @@ class Skills:
             if info["outcome"].kind == "asleep":
                 return _Nav(False, "I am sleeping", used > 1)
             plan = replan()
+
+    def _stands_by(self, stations: Sequence[str]) -> bool:
+        """Whether every one of ``stations`` is in the 3x3 square around the player."""
+        if not stations:
+            return True
+        nearby, _ = self.env.engine.world.nearby(self.env.player.pos, 1)
+        return set(stations) <= set(nearby)
 
     def _blocker(self, target: str) -> str | None:
         """The direction of a creature next to the player that alone stands in the way to

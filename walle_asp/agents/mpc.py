@@ -44,6 +44,8 @@ class Decision:
     feedback: list[str] = field(default_factory=list)
     predicted_ok: bool | None = None
     seek: str | None = None
+    beside: tuple[str, ...] = ()
+    """The proposal's stations to keep near on its walk (see ``Step.beside``)."""
 
 
 @dataclass
@@ -67,13 +69,13 @@ class MPC:
             if step is None:
                 return Decision(EXPLORE, "nothing in reach", round_, feedback)
             if step.action == EXPLORE or self.model is None:
-                return Decision(step.action, step.goal, round_, feedback, seek=step.seek)
+                return Decision(step.action, step.goal, round_, feedback, seek=step.seek, beside=step.beside)
             failing = self._first_failure(facts, step, unlocked, blocked | rejected)
             if failing is None:
                 harm = self.harm(facts, step.action, step.goal)
                 futile = None if harm else self.futile(facts, step)
                 if harm is None and futile is None:
-                    return Decision(step.action, step.goal, round_, feedback, predicted_ok=True)
+                    return Decision(step.action, step.goal, round_, feedback, predicted_ok=True, beside=step.beside)
                 feedback.append(f"{step.action} is predicted to cost {harm or futile}")
                 rejected.add(step.action)
                 if futile is not None:

@@ -17,7 +17,7 @@ only ranks goals.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence, Set
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from ..envs.mars.world import PLACEABLE, VITALS
 from .beliefs import RecipeBook
@@ -96,6 +96,13 @@ class Step:
     goal: str
     seek: str | None = None
     """With ``explore``: the material or creature the plan needs and no known one is in reach."""
+    beside: tuple[str, ...] = ()
+    """With a ``go_to`` of ground to place a station on: the stations near now that the make it is
+    for needs as well, to be kept near (see ``Skills.run``)."""
+
+    def costing(self, cost: float, goal: str = "") -> "Step":
+        """This step as the first of a plan of ``cost`` toward ``goal``."""
+        return replace(self, cost=cost, goal=goal)
 
 
 @dataclass
@@ -170,8 +177,18 @@ class Planner:
         for goal in self.goals(view, set(unlocked)):
             step = self._solve(view, goal, frozenset(), 0)
             if step is not None and step.action != "" and (best is None or step.cost < best.cost):
-                best = Step(step.action, step.cost, goal, step.seek)
+                best = step.costing(step.cost, goal)
         return best
+
+    def has_way(self, facts: Iterable[str], goal: str, without: str) -> bool:
+        """Whether the beliefs hold a plan toward ``goal`` (exploring included) that never does
+        ``without``: a furnace believed to need a wood pickaxe, where a wood pickaxe is believed
+        made only by a furnace, has none."""
+        self._facts = frozenset(facts)
+        self._judged = {}
+        self._hurt = False
+        self._blocked = set()
+        return self._solve(View.of(self._facts), goal, frozenset({f"do({without})"}), 0) is not None
 
     def goals(self, view: View, unlocked: set[str]) -> list[str]:
         out = []
@@ -296,7 +313,7 @@ class Planner:
             repeats = max(1, -(-(n - view.count(item)) // max(1, amount)))
             cost = step.cost + (repeats - 1) * 2 + (1 / max(p, 0.05) - 1) * 4
             if best is None or cost < best.cost:
-                best = Step(step.action, cost, "", step.seek)
+                best = step.costing(cost)
         return best
 
     def _near(self, view: View, station: str, chain, depth) -> Step | None:
@@ -324,7 +341,7 @@ class Planner:
                 continue
             cost = step.cost + 1 + (1 / max(p, 0.05) - 1) * 4
             if best is None or cost < best.cost:
-                best = Step(step.action, cost, "", step.seek)
+                best = step.costing(cost)
         return best
 
     def _drop_false_beliefs(self, view: View, action: str) -> None:
@@ -345,7 +362,8 @@ class Planner:
         total = 0.0
         first: Step | None = None
         stations = sorted(self.book.nearby.get(action, ()))
-        keep = any(view.has(f"near({s})") for s in stations)
+        near_now = tuple(s for s in stations if view.has(f"near({s})"))
+        keep = bool(near_now)
         needed = self.book.needed(action)
         walked_to = self._walked_to(view, stations) if not keep else None
         for station in stations:  # a station to be placed for it uses up what it may need too
@@ -364,7 +382,7 @@ class Planner:
         waived = action not in self.probing or len(stations) < 2
         for station in sorted(stations, key=lambda s: s != walked_to):
             if not view.has(f"near({station})"):
-                step = self._station(view, station, keep or walked_to not in (None, station), chain, depth)
+                step = self._station(view, station, keep or walked_to not in (None, station), chain, depth, near_now)
                 if step is None and not waived:
                     waived = True  # the probe tries the make without it
                     continue
@@ -382,7 +400,7 @@ class Planner:
                     first = first or Step(f"go_to({target})", 3, "")
                     continue
             return None
-        return Step(first.action, total, "", first.seek) if first else Step("", total, "")
+        return first.costing(total) if first else Step("", total, "")
 
     def _walked_to(self, view: View, stations: Sequence[str]) -> str | None:
         """With none of ``stations`` near: the one the plan walks to, where the others are placed
@@ -403,13 +421,17 @@ class Planner:
 
         return max(in_reach, key=placing)
 
-    def _station(self, view: View, station: str, keep: bool, chain, depth) -> Step | None:
+    def _station(self, view: View, station: str, keep: bool, chain, depth, near_now: tuple[str, ...] = ()) -> Step | None:
         """Toward ``station`` in the 3x3 square. ``keep``: another station the action needs is near
         now, and walking to a far one would lose it (a table and a furnace apart are walked between
-        for ever): a new one is placed here, when what it takes is at hand or in reach."""
+        for ever): a new one is placed here, when what it takes is at hand or in reach, and a
+        walk to ground to place it on ends by the stations ``near_now`` (one that walked off to
+        the nearest grass lost the furnace, and walked back to it for ever)."""
         if keep and station in PLACEABLE:
             step = self._solve(view, f"do(place({station}))", chain, depth + 1)
             if step is not None and step.action != EXPLORE:
+                if step.action.startswith("go_to(") and step.action[6:-1] in self.placeable | set(PLANT_GROUND):
+                    step = replace(step, beside=near_now)
                 return step
         return self._solve(view, f"near({station})", chain, depth + 1)
 
@@ -451,7 +473,7 @@ class Planner:
         if reqs.action:
             if self._reach_only and away and uncovered is None:
                 return None  # its requirements are in reach, its target is not
-            return Step(reqs.action, reqs.cost + 1, "", reqs.seek)
+            return reqs.costing(reqs.cost + 1)
         avoid = self.book.avoid.get(action, set())
         if name in TARGETED:
             if action == "eat(plant)":

@@ -443,7 +443,7 @@ class AgentRun:
                     break
                 now = self.env.step_count
             try:
-                result = self.skills.run(action, max_steps=self.steps - now)
+                result = self.skills.run(action, max_steps=self.steps - now, beside=decision.beside if action == decision.action else ())
             except EnvError:
                 if self.env.done:
                     break
@@ -780,18 +780,34 @@ class AgentRun:
         of something than at any of its failures, where it can be done right here (a collect or a
         drink: its target in reach). Nothing is booked until :meth:`_take_trial`."""
         view = View.of(facts)
+        retry = set(self._retry(facts))
         for action in self._stocking(planner):
             targets = self._stock_targets(action, planner)
             complete = bool(targets) and all(view.count(item) >= n for item, n in targets.items())
             urgent = _produces_any(planner, action, parched)
             waited = urgent or self.env.step_count - self.stock_since.get(action, self.env.step_count) >= STOCK_PATIENCE
-            if not complete and not (waited and action in self._retry(facts)):
+            if not complete and not (action in retry and (waited or self._no_way_but_itself(action, facts, planner))):
                 continue
             target = _argument(action)
             if (action.startswith("make(") or (action.startswith("place(") and view.facing in planner.placeable)
                     or (action.startswith(("collect(", "drink(")) and view.has(f"reachable({target})"))):
                 return action
         return None
+
+    def _no_way_but_itself(self, action: str, facts: Sequence[str], planner: Planner) -> bool:
+        """Whether the model holds back an achievement's ``action`` only for want of items the
+        beliefs know no way to without doing ``action`` itself (in ``terrain_survival_task`` a
+        furnace "fails lacking a wood pickaxe and a wood sword", learnt where both are made only
+        by a furnace: every failure lacked them). Every achievement of a Mars world is reachable,
+        so such a rule is a guess no plan can put to the test: the action is retried without
+        waiting, each time with more of something than at any of its failures."""
+        kind, _, what = action.partition("(")
+        if self.model is None or f"{kind}_{what[:-1]}" not in self.world.achievements:
+            return False
+        judgement = self.model.check(sorted(facts), action)
+        if judgement.ok or not judgement.missing or any(r.kind != "count" or not r.amount for r in judgement.missing):
+            return False
+        return not any(planner.has_way(facts, f"have({r.subject},{r.amount})", action) for r in judgement.missing)
 
     def _take_trial(self, action: str, facts: Sequence[str], probe: bool) -> None:
         """Book a trial of :meth:`_achievement_retry` or :meth:`_belief_probe` as made: only a trial
