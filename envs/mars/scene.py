@@ -365,12 +365,13 @@ class Scene:
         positions.append(stand if via_turn else (x, y))
         return Plan(target, moves, goal, tuple(positions))
 
-    def plan_open(self, target: str) -> Plan | None:
+    def plan_open(self, target: str, stand: np.ndarray | None = None) -> Plan | None:
         """:meth:`plan`, ending facing a cell whose filling would not shut the player in (see
-        :meth:`shuts_in`); None when the OPEN_TRIES cheapest cells all would."""
+        :meth:`shuts_in`), on one of the cells ``stand`` allows (all when None); None when the
+        OPEN_TRIES cheapest cells all would."""
         exclude = np.zeros(self.area, bool)
         for _ in range(OPEN_TRIES):
-            plan = self._plan(target, exclude)
+            plan = self._plan(target, exclude, stand)
             if plan is None:
                 return None
             if not self.shuts_in(plan.cell, plan.positions[-1] if plan.positions else self.pos):
@@ -382,25 +383,15 @@ class Scene:
         """:meth:`plan_open`, ending on a cell whose 3x3 square holds every one of ``stations``
         (a table placed for a make that needs it and the furnace the player stands by); None when
         no such cell is known to face ``target``."""
-        content = self.content()
         stand = np.ones(self.area, bool)
         for station in stations:
-            code = self._code_of(station)
-            if code is None:
-                return None
-            at = content == code
+            at = self.holding(station)
             square = np.zeros(self.area, bool)
             for dx in (-1, 0, 1):
                 for dy in (-1, 0, 1):
                     square |= _shift(at, dx, dy)
             stand &= square
-        exclude = np.zeros(self.area, bool)
-        for _ in range(OPEN_TRIES):
-            plan = self._plan(target, exclude, stand)
-            if plan is None or not self.shuts_in(plan.cell, plan.positions[-1] if plan.positions else self.pos):
-                return plan
-            exclude[plan.cell] = True
-        return None
+        return self.plan_open(target, stand)
 
     def shuts_in(self, cell: tuple[int, int], stand: tuple[int, int] | None = None) -> bool:
         """Whether filling ``cell`` would leave the player, standing at ``stand`` (here by

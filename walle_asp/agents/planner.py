@@ -165,11 +165,7 @@ class Planner:
     def propose(self, facts: Iterable[str], unlocked: Iterable[str], blocked: set[str] = frozenset(), hurt: bool = False) -> Step | None:
         """The first action of the cheapest plan toward a goal, or ``explore`` when none is in reach.
         ``hurt``: health dropped since the last decision, so a creature in view is fought first."""
-        self._facts = frozenset(facts)
-        self._judged: dict[str, bool] = {}
-        view = View.of(self._facts)
-        self._hurt = hurt
-        self._blocked = set(blocked)
+        view = self._begin(facts, blocked, hurt)
         survival = self._survival(view)
         if survival is not None:
             return survival
@@ -184,11 +180,16 @@ class Planner:
         """Whether the beliefs hold a plan toward ``goal`` (exploring included) that never does
         ``without``: a furnace believed to need a wood pickaxe, where a wood pickaxe is believed
         made only by a furnace, has none."""
+        return self._solve(self._begin(facts), goal, frozenset({f"do({without})"}), 0) is not None
+
+    def _begin(self, facts: Iterable[str], blocked: Set[str] = frozenset(), hurt: bool = False) -> View:
+        """Take up the state a search starts from (what the world model is asked about, what is
+        blocked, whether health just fell), forgetting the last search's answers; its view."""
         self._facts = frozenset(facts)
-        self._judged = {}
-        self._hurt = False
-        self._blocked = set()
-        return self._solve(View.of(self._facts), goal, frozenset({f"do({without})"}), 0) is not None
+        self._judged: dict[str, bool] = {}
+        self._hurt = hurt
+        self._blocked = set(blocked)
+        return View.of(self._facts)
 
     def goals(self, view: View, unlocked: set[str]) -> list[str]:
         out = []
